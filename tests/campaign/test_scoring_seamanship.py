@@ -126,3 +126,32 @@ def test_stand_on_course_change_made_while_giving_way_to_another_is_not_penalise
                                 [PairGeometry(), PairGeometry()], CFG, ["A", "B"])
     assert turned[1].situation == "crossing_stand_on"
     assert turned[1].penalties["port_turn"] == 1.0
+
+
+def test_head_on_entry_on_a_parallel_track_is_scored_from_the_earlier_alteration() -> None:
+    """Own ship alters 30 deg to starboard for a crossing target (10-40 s), comes back
+    to the route's course on a parallel track ~200 m to starboard (100-130 s), passes
+    a head-on target port to port and returns after the CPA. The head-on target's
+    risk entry comes only on the parallel track, on the course own ship had before:
+    its manoeuvre is the alteration that made the offset, not "no alteration"."""
+    own = own_with_course([(0, 0), (10, 0), (40, 30), (100, 30), (130, 0), (800, 0),
+                           (830, -30), (900, -30)])
+    head_on = Track.straight(T, north=6500.0, east=0.0, course=math.pi, speed=U)
+    entry = risk_entry(own, head_on, CFG)
+    assert entry is not None and T[entry] > 130.0  # on the parallel track
+    lateral = own.east[entry]
+    assert lateral > CFG.excursion_offset
+    alone = score_encounter(own, head_on, config=CFG)  # from the entry: no manoeuvre
+    assert alone.penalties["non_starboard"] == 1.0
+    joint = score_encounter(own, head_on, config=CFG, baseline=0)
+    assert joint.manoeuvre.dominant == pytest.approx(math.radians(30.0), abs=1e-3)
+    assert joint.penalties["non_starboard"] == 0.0
+    assert joint.penalties["non_apparent"] == pytest.approx(0.0, abs=1e-9)
+    assert joint.scores["rule14"] > 0.95 > alone.scores["rule14"] + 0.5
+    # back on the track of the baseline, a later entry is scored from itself
+    assert excursion_start(own, 0, int(np.searchsorted(T, 850.0)), CFG) != 0
+    on_track = own_with_course([(0, 0), (10, 0), (40, 30), (100, 30), (130, 0), (160, -30),
+                                (220, -30), (250, 0), (900, 0)])
+    at = int(np.searchsorted(T, 400.0))
+    assert abs(on_track.east[at]) < CFG.excursion_offset
+    assert excursion_start(on_track, 0, at, CFG) == at

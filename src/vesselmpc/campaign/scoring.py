@@ -237,16 +237,28 @@ def excursion_start(own: Track, baseline: int, at: int, cfg: ScoringConfig) -> i
 
     In multi-target traffic own ship may already have altered for another target when
     this one becomes a risk; its manoeuvre for this target then started with that
-    alteration, and the return towards the route is not its first alteration.
+    alteration, and the return towards the route is not its first alteration. The
+    excursion is under way also when own ship is back on the baseline course but
+    still off the baseline track by more than ``cfg.excursion_offset`` (a parallel
+    track after the alteration, before the return): it started with the first
+    course change after the baseline.
     """
     if baseline >= at:
         return at
     chi = own.course_over_ground(cfg.course_min_speed)[baseline:at + 1]
     dchi = np.abs(wrap_angle(chi - chi[0]))
-    if dchi[-1] <= cfg.course_change_detectable_rad:
-        return at
-    inside = np.flatnonzero(dchi <= cfg.course_change_detectable_rad)
-    j = int(inside[-1]) if inside.size else 0
+    detectable = cfg.course_change_detectable_rad
+    if dchi[-1] <= detectable:
+        dn = own.north[at] - own.north[baseline]
+        de = own.east[at] - own.east[baseline]
+        lateral = -math.sin(chi[0]) * dn + math.cos(chi[0]) * de
+        turned = np.flatnonzero(dchi > detectable)
+        if abs(lateral) <= cfg.excursion_offset or not turned.size:
+            return at
+        j = int(turned[0])
+    else:
+        inside = np.flatnonzero(dchi <= detectable)
+        j = int(inside[-1]) if inside.size else 0
     while j > 0 and dchi[j - 1] < dchi[j]:  # back to where the turn began
         j -= 1
     return baseline + j

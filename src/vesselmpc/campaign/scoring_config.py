@@ -79,6 +79,9 @@ class ScoringConfig(Strict):
         non_apparent_max: largest non-apparent-manoeuvre penalty (R_max).
         course_min_speed: below this speed over ground (m/s) the heading stands in for
             the course (the course of a nearly stopped ship is noise).
+        excursion_offset: a manoeuvre made for another target is still under way at a
+            target's entry while own ship is off its track at the first entry by more
+            than this (m), also when back on that course (a parallel track).
 
     Rule 14: starboard_turn_deg (a starboard alteration of at least this gets full
     credit), port_turn_deg (a port alteration beyond this counts as a port turn),
@@ -115,6 +118,7 @@ class ScoringConfig(Strict):
     speed_reduction_apparent: Value = 0.5
     non_apparent_max: Value = 0.5
     course_min_speed: Value = 0.5
+    excursion_offset: Value = 50.0
 
     starboard_turn_deg: Value = 20.0
     port_turn_deg: Value = 10.0
