@@ -256,3 +256,24 @@ def test_stand_on_waits_for_the_stage_range_unless_the_pass_is_close_in_time() -
             break
     else:
         raise AssertionError("the stand-on ship must act when the give-way ship does not")
+
+
+def test_a_vessel_overtaken_before_keeps_the_overtaking_label_when_it_is_a_risk_again() -> None:
+    """Rule 13(d): a subsequent alteration of the bearing does not make the overtaking
+    vessel a crossing (stand-on) vessel until she is finally past and clear. A target
+    on own port bow converging from port is a crossing stand-on situation when first
+    met; the same geometry met again after an overtaking label was released (own ship
+    returning to the route ahead of the vessel it has just overtaken) stays
+    overtaking, and own ship keeps clear of it."""
+    rows = np.array([row(45.0, U, 400.0)])
+    fresh = planner(1).plan(0.0, OWN, rows)
+    assert fresh.situations["T1"] == "crossing_stand_on"
+    p = planner(1)
+    p._labels[0].history = [(0.0, "safe"), (100.0, "overtaking"), (500.0, "safe")]
+    again = p.plan(600.0, OWN, rows)
+    assert again.situations["T1"] == "overtaking"
+    assert again.manoeuvring  # own ship keeps clear: it does not stand on
+    # a released crossing label is classified from the geometry again
+    q = planner(1)
+    q._labels[0].history = [(0.0, "safe"), (100.0, "crossing_give_way"), (500.0, "safe")]
+    assert q.plan(600.0, OWN, rows).situations["T1"] == "crossing_stand_on"

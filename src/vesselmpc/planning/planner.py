@@ -35,6 +35,8 @@ from vesselmpc.planning.target_motion import TargetMotion
 
 FloatArray = NDArray[np.float64]
 _STARBOARD_SIDE = math.radians(120.0)  # rad: bearings 0..this are "on the starboard side"
+# rad: own course within this of the route's course is on it (for the labels' reference)
+_ON_COURSE = math.radians(5.0)
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,9 @@ class _Label:
     situation: Situation = Situation.SAFE
     stand_on_free: bool = False
     floor: float = math.nan  # rule 17(c): own heading when labelled stand-on, rad
+    # rule 13(d): re-engaged after an overtaking label, which it keeps; own ship has
+    # already made its readily apparent alteration for it
+    repeat: bool = False
     history: list[tuple[float, str]] = field(default_factory=list)
 
 
@@ -226,11 +231,13 @@ class ScenarioPlanner:
         floors = np.array([math.nan if 0.0 <= wrap_angle(math.atan2(
             rows[i, 1] - start.east, rows[i, 0] - start.north) - heading) <= _STARBOARD_SIDE
             else self._labels[i].floor for i in engaged], dtype=float)
+        astern = np.array([self._labels[i].situation.stand_on for i in engaged], dtype=bool)
         n_b = self.offsets.size
         if not (resumed and np.isfinite(floors).any()):
             return simulate(self.route, self.settings, start, self.route_speed, self.offsets,
                             self.factors, self._nominal, hold, tpos[engaged],
-                            rows[engaged, 2:4], release[engaged], floors=floors), None
+                            rows[engaged, 2:4], release[engaged], floors=floors,
+                            pass_astern=astern), None
         # one more behaviour: the nominal one, exempt from the floors
         n = self.nominal_index
         both = simulate(self.route, self.settings, start, self.route_speed,
@@ -238,7 +245,7 @@ class ScenarioPlanner:
                         np.append(self.factors, self.factors[n]),
                         np.append(self._nominal, True), hold, tpos[engaged],
                         rows[engaged, 2:4], release[engaged], floors=floors,
-                        floor_exempt=np.arange(n_b + 1) == n_b)
+                        floor_exempt=np.arange(n_b + 1) == n_b, pass_astern=astern)
         return select(both, slice(0, n_b)), select(both, slice(n_b, n_b + 1))
 
     def _update_labels(self, t: float, own_state: FloatArray, start: OwnStart,
@@ -246,14 +253,18 @@ class ScenarioPlanner:
                        route_course: float, resumed: costs.Geometry) -> bool:
         """Engage, hold and release the situation labels; True when the set changed.
 
-        A target engaged while own ship is manoeuvring for another is classified
+        A target engaged while own ship is manoeuvring for another, or turning back
+        to the route after it, is classified
         against the route's course (``route_course``, rad), not the manoeuvre's: the
         situation is that of the ships on their courses (a head-on target seen 30
         degrees to port during a starboard alteration is still head-on, not a crossing
         from port whose rule 17 would forbid the return to the route).
         """
         s = self.settings
-        manoeuvring = self._current != self.nominal_index
+        # manoeuvring, or turning back to the route after a manoeuvre (the nominal
+        # behaviour on a line of sight that still differs from the route's course)
+        manoeuvring = (self._current != self.nominal_index
+                       or abs(wrap_angle(start.course - route_course)) > _ON_COURSE)
         ref_course = route_course if manoeuvring else start.course
         ref_heading = route_course if manoeuvring else float(own_state[2])
         changed = False
@@ -277,12 +288,20 @@ class ScenarioPlanner:
                     course_t = math.atan2(rows[k, 3], rows[k, 2]) if np.hypot(
                         *rows[k, 2:4]) > 1e-6 else float(rows[k, 4])
                     ref_bearing = wrap_angle(math.atan2(rel[1], rel[0]) - ref_heading)
-                    lab.situation = classify_geometry(ref_bearing, alpha,
-                                                      wrap_angle(course_t - ref_course),
-                                                      self.colregs)
+                    situation = classify_geometry(ref_bearing, alpha,
+                                                  wrap_angle(course_t - ref_course),
+                                                  self.colregs)
+                    previous = _last_label(lab.history)
+                    # rule 13(d): a subsequent alteration of the bearing does not make
+                    # the overtaking vessel a crossing vessel until she is finally past
+                    # and clear; a risk again (own ship returning to the route across
+                    # the bow of the vessel she has just overtaken) means she is not
+                    lab.repeat = previous in (Situation.OVERTAKING, Situation.OVERTAKEN)
+                    lab.situation = previous if lab.repeat and previous is not None \
+                        else situation
                     lab.stand_on_free = False
                     lab.floor = heading if lab.situation.stand_on else math.nan
-                    self._fresh_give_way |= lab.situation.give_way
+                    self._fresh_give_way |= lab.situation.give_way and not lab.repeat
                     lab.history.append((t, lab.situation.value))
                     changed = True
                 elif not lab.history:
@@ -338,7 +357,7 @@ class ScenarioPlanner:
         total = risk + rules + dev + trans
         magnitude = np.abs(self.offsets)
         give_way = any(labels[k] in (Situation.CROSSING_GIVE_WAY, Situation.OVERTAKING)
-                       for k in engaged)
+                       and not self._labels[k].repeat for k in engaged)
         head_on = any(labels[k] is Situation.HEAD_ON for k in engaged)
         minimum = max(s.min_give_way_offset if give_way else 0.0,
                       s.min_head_on_offset if head_on else 0.0)
@@ -407,6 +426,14 @@ class ScenarioPlanner:
             return "past and clear: resume the route (rule 8(d))"
         return (f"follow the route: no target inside the preferred passing distance within "
                 f"{s.action_tcpa:.0f} s and {s.action_range:.0f} m")
+
+
+def _last_label(history: list[tuple[float, str]]) -> Situation | None:
+    """The last label other than safe in a label history (None: never engaged)."""
+    for _, value in reversed(history):
+        if value != Situation.SAFE.value:
+            return Situation(value)
+    return None
 
 
 def _row(geo: costs.Geometry, index: int) -> costs.Geometry:

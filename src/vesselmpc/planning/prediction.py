@@ -67,7 +67,8 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
              offsets: FloatArray, factors: FloatArray, nominal: BoolArray, hold_course: float,
              target_position: FloatArray, target_velocity: FloatArray,
              release_distance: FloatArray, floors: FloatArray | None = None,
-             floor_exempt: BoolArray | None = None) -> Prediction:
+             floor_exempt: BoolArray | None = None,
+             pass_astern: BoolArray | None = None) -> Prediction:
     """Simulate every behaviour.
 
     Args:
@@ -85,6 +86,12 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
         floors: rule-17(c) course floors, rad (NaN: none; see the module
             docstring), binding over the whole horizon.
         floor_exempt: ``(B,)`` True for behaviours the floors do not bind.
+        pass_astern: ``(K,)`` True for targets that also count as clear when the
+            route resumed now (straight, at route speed) passes astern of them beyond
+            the release distance, though the range still closes (a stand-on ship
+            that has let a vessel on a near-parallel course draw ahead returns to
+            the route across its wake; the range of a vessel running alongside
+            never opens). None: no target.
     """
     dt = settings.time_step
     steps = settings.steps
@@ -113,6 +120,8 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
     north = np.full(n_b, start.north)
     east = np.full(n_b, start.east)
     u_clear = np.full(n_b, route_speed)
+    astern = (np.zeros(n_k, dtype=bool) if pass_astern is None
+              else np.asarray(pass_astern, dtype=bool).reshape(n_k))
     fl = np.zeros(0) if floors is None else np.asarray(floors, dtype=float).reshape(-1)
     fl = fl[np.isfinite(fl)]
     for n in range(steps):
@@ -127,7 +136,17 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
                 de = te[n][None, :] - east[:, None]
                 wn = vn[None, :] - (route_speed * np.cos(los))[:, None]
                 we = ve[None, :] - (route_speed * np.sin(los))[:, None]
-                ok = (dn * wn + de * we > 0.0) & (dn * dn + de * de > release2[None, :])
+                dot = dn * wn + de * we
+                ok = (dot > 0.0) & (dn * dn + de * de > release2[None, :])
+                if astern.any():
+                    # the straight return's CPA: beyond the release distance, with
+                    # own ship astern of the target there
+                    w2 = np.maximum(wn * wn + we * we, 1e-12)
+                    t_cpa = np.maximum(-dot / w2, 0.0)
+                    cn, ce = dn + wn * t_cpa, de + we * t_cpa
+                    behind = (cn * vn[None, :] + ce * ve[None, :] > 0.0) \
+                        & (cn * cn + ce * ce > release2[None, :])
+                    ok |= behind & astern[None, :]
                 now = ok.all(axis=1) & ~clear
             else:
                 now = ~clear
