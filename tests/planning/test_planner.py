@@ -277,3 +277,17 @@ def test_a_vessel_overtaken_before_keeps_the_overtaking_label_when_it_is_a_risk_
     q = planner(1)
     q._labels[0].history = [(0.0, "safe"), (100.0, "crossing_give_way"), (500.0, "safe")]
     assert q.plan(600.0, OWN, rows).situations["T1"] == "crossing_stand_on"
+
+
+def test_a_target_engaged_while_turning_back_to_the_route_is_classified_against_it() -> None:
+    """Own ship on its route but still heading 60 deg to starboard of it (the turn back
+    after a manoeuvre): a target from the starboard bow of the route's course (a
+    crossing give-way situation for the ships on their courses) bears 37 deg to port
+    of the heading; it is labelled against the route's course, not as a stand-on
+    crossing from port whose rule-17(c) floor would hold the heading."""
+    turned = OWN.copy()
+    turned[2] = math.radians(60.0)
+    rows = np.array([row(225.0, U, 450.0)])
+    d = planner(1).plan(0.0, turned, rows)
+    assert d.situations["T1"] == "crossing_give_way"
+    assert planner(1).plan(0.0, OWN, rows).situations["T1"] == "crossing_give_way"
