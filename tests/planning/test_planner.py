@@ -52,7 +52,7 @@ def test_no_target_follows_the_route() -> None:
 
 def test_give_way_crossing_waits_for_the_action_window_then_alters_starboard() -> None:
     p = planner(1)
-    far = p.plan(0.0, OWN, np.array([row(270.0, U, 700.0)]))  # TCPA 700 s > 540 s
+    far = p.plan(0.0, OWN, np.array([row(270.0, U, 700.0)]))  # TCPA 700 s > 580 s
     assert not far.manoeuvring and far.situations["T1"] == "safe"
     d = planner(1).plan(0.0, OWN, np.array([row(270.0, U, 500.0)]))
     assert d.situations["T1"] == "crossing_give_way"

@@ -78,7 +78,9 @@ class PlannerSettings:
             reduction is the last resort of rule 8(e), and costs accordingly).
         action_tcpa: a target is engaged (a manoeuvre decided for it) once the
             predicted pass on the route comes inside the preferred passing distance
-            within this time, s.
+            within this time, s (580: two prediction steps inside the scoring's risk
+            entry, TCPA 600 s, so that action begins as soon as a risk of collision
+            exists by the scoring's own test, rule 16 "early").
         action_range: ... and it is within this range, m.
         pass_margin: preferred passing distance = domain contact distance plus this, m.
         min_give_way_offset: smallest first course offset while a crossing give-way or
@@ -106,7 +108,7 @@ class PlannerSettings:
     time_step: float = 10.0
     course_offsets: tuple[float, ...] = field(default_factory=_default_offsets)
     speed_factors: tuple[float, ...] = (1.0, 0.5, 0.0)
-    action_tcpa: float = 540.0
+    action_tcpa: float = 580.0
     action_range: float = 4500.0
     pass_margin: float = 150.0
     min_give_way_offset: float = math.radians(30.0)

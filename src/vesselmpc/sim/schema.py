@@ -423,7 +423,7 @@ class PlannerConfig(Strict):
         float(d) for d in range(-90, 91, 15)]
     speed_factors: Annotated[list[Annotated[float, Field(ge=0.0, le=1.0)]],
                              Field(min_length=1, max_length=5)] = [1.0, 0.5, 0.0]
-    action_tcpa: Positive = 540.0
+    action_tcpa: Positive = 580.0
     action_range: Positive = 4500.0
     pass_margin: NonNegative = 150.0
     min_give_way_offset_deg: Annotated[float, Field(ge=0.0, le=90.0)] = 30.0
