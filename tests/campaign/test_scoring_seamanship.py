@@ -155,3 +155,22 @@ def test_head_on_entry_on_a_parallel_track_is_scored_from_the_earlier_alteration
     at = int(np.searchsorted(T, 400.0))
     assert abs(on_track.east[at]) < CFG.excursion_offset
     assert excursion_start(on_track, 0, at, CFG) == at
+
+
+def test_a_target_entering_during_a_manoeuvre_is_classified_on_the_course_before_it() -> None:
+    """Own ship alters 30 deg to starboard at 10-40 s (for another target) and holds it;
+    a reciprocal target 1200 m east of the original track becomes a risk only at
+    ~170 s, when it bears ~25 deg to port of the altered heading. On that heading it
+    looks like a stand-on crossing from port; on the ships' courses (own's before
+    the alteration) it is head-on, and the alteration is scored as the head-on
+    ship's starboard turn."""
+    own = own_with_course([(0, 0), (10, 0), (40, 30), (900, 30)])
+    target = Track.straight(T, north=6500.0, east=1200.0, course=math.pi, speed=U)
+    entry = risk_entry(own, target, CFG)
+    assert entry is not None and T[entry] > 100.0
+    alone = score_encounter(own, target, config=CFG)
+    assert alone.situation == "crossing_stand_on"
+    joint = score_encounter(own, target, config=CFG, baseline=0)
+    assert joint.situation == "head_on"
+    assert joint.penalties["non_starboard"] == 0.0
+    assert joint.scores["rule14"] > 0.9

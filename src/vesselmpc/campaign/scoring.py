@@ -183,10 +183,18 @@ def bearing_and_aspect(own: Track, target: Track, i: int) -> tuple[float, float]
     return beta, alpha
 
 
-def classify_at(own: Track, target: Track, i: int, cfg: ScoringConfig) -> Situation:
-    """The COLREGs situation at sample ``i`` from the angles (risk assumed)."""
+def classify_at(own: Track, target: Track, i: int, cfg: ScoringConfig,
+                reference: int | None = None) -> Situation:
+    """The COLREGs situation at sample ``i`` from the angles (risk assumed).
+
+    ``reference``: the sample whose own heading and course stand for own ship's
+    (the start of a manoeuvre already under way at ``i``: the situation is that of
+    the ships on their courses, not of own ship's alteration for another vessel).
+    """
+    k = i if reference is None else reference
     beta, alpha = bearing_and_aspect(own, target, i)
-    dcourse = wrap_angle(float(target.course[i]) - float(own.course[i]))
+    beta = wrap_angle(beta + float(own.heading[i]) - float(own.heading[k]))
+    dcourse = wrap_angle(float(target.course[i]) - float(own.course[k]))
     return classify_geometry(beta, alpha, dcourse, cfg.colregs())
 
 
@@ -278,9 +286,10 @@ def score_encounter(own: Track, target: Track, geometry: PairGeometry | None = N
     """Score own ship's behaviour towards one target (see the module docstring).
 
     ``baseline``: a sample at which own ship was on its route before any encounter
-    (the earliest entry over all targets of the run); a give-way manoeuvre already
-    under way at this target's entry is measured from its start (see
-    :func:`excursion_start`). None: from the entry.
+    (the earliest entry over all targets of the run); when a manoeuvre is already
+    under way at this target's entry (see :func:`excursion_start`) the situation is
+    classified on own heading and course at its start, and a give-way manoeuvre is
+    measured from there. None: from the entry.
 
     ``give_way_spans``: ``(entry, CPA)`` times (s) of OTHER targets to which own ship
     is the give-way vessel (head-on, crossing give-way, overtaking). Rule 17(a)(i)
@@ -311,11 +320,13 @@ def score_encounter(own: Track, target: Track, geometry: PairGeometry | None = N
     i_entry = entry_index(own, target, i_cpa, cfg)
     if i_entry is None:
         return out
-    situation = classify_at(own, target, i_entry, cfg)
+    # a manoeuvre for another target under way at the entry: the situation is
+    # classified on own course before it, and a give-way manoeuvre measured from it
+    under_way = i_entry if baseline is None else excursion_start(
+        own, min(baseline, i_entry), i_entry, cfg)
+    situation = classify_at(own, target, i_entry, cfg, under_way)
     out.entered, out.entry_time, out.situation = True, float(own.t[i_entry]), situation.value
-    start = i_entry
-    if baseline is not None and situation.give_way:
-        start = excursion_start(own, min(baseline, i_entry), i_entry, cfg)
+    start = under_way if situation.give_way else i_entry
     m = manoeuvre_between(own, start, i_cpa, cfg)
     out.manoeuvre = m
     if situation.give_way:
