@@ -8,8 +8,11 @@ import math
 
 import numpy as np
 import pytest
+from shapely.geometry import Point, box
 
+from vesselmpc.charts import Chart, Obstacle, ObstacleField, ObstacleKind
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
+from vesselmpc.planning.prediction import OwnStart, simulate
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
@@ -256,3 +259,52 @@ def test_stand_on_waits_for_the_stage_range_unless_the_pass_is_close_in_time() -
             break
     else:
         raise AssertionError("the stand-on ship must act when the give-way ship does not")
+
+
+def test_overtaken_by_a_fast_ship_moves_aside_with_an_island_ahead_and_returns() -> None:
+    # chart_100 run 30 in miniature: overtaken at 2.2 times own speed (DCPA 10 m), an
+    # island ahead to starboard of the route. The rule-17(c) floor (own heading when
+    # labelled) used to hold every starboard alteration on a parallel track over the
+    # whole 900 s horizon, into the island, so every one counted as blocked and the
+    # ship stopped in front of the overtaker (131 m pass); the floor lifts once the
+    # target is past and clear, so the alteration is open and the ship returns
+    island = Obstacle("Holmen island", ObstacleKind.ISLAND, box(1900.0, 250.0, 2600.0, 900.0))
+    field = ObstacleField(Chart((island,)), 5.0, 1.0, 50.0)
+    p = ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U, [PlannerTarget("T1", radius=40.0)],
+                        own_radius=40.0, safety_distance=20.0, hazards=field)
+    rows = np.array([row(0.0, 10.8, 320.0, 10.0)])
+    steps = _follow(p, rows, 500.0)
+    first = next(d for d in p.decisions if d.manoeuvring)
+    assert first.course_offset > 0.0 and first.speed_factor > 0.0  # aside to starboard
+    distance = [float(np.hypot(*(advance(rows, t)[0, 0:2] - s[0:2]))) for t, s, _ in steps]
+    assert min(distance) > 200.0  # contact 100 m, preferred 250 m
+    clearance = [field.clearance(Point(s[0], s[1])).distance_m for _, s, _ in steps]
+    assert min(clearance) > 50.0  # the chart's safety distance
+    east = [float(s[1]) for _, s, _ in steps]
+    assert max(east) > 150.0 and east[-1] < max(east) - 100.0  # back towards the route
+
+
+def test_a_floor_binds_until_its_target_is_past_and_clear_in_the_prediction() -> None:
+    # a 30 deg starboard behaviour with a rule-17(c) floor at the route's course and a
+    # fast overtaker: held, the path runs parallel to the route to the horizon's end;
+    # with floor_release it turns back once the target is 500 m ahead and opening
+    s = PlannerSettings()
+    route = Route([[0.0, 0.0], [30000.0, 0.0]])
+    target = np.array(row(0.0, 10.8, 200.0, 10.0))
+    t_rel = np.arange(s.steps + 1) * s.time_step
+    tpos = (target[0:2] + np.outer(t_rel, target[2:4]))[None]
+    args = (route, s, OwnStart(0.0, 0.0, 0.0, U), U, np.array([math.radians(30.0)]),
+            np.array([1.0]), np.array([False]), 0.0, tpos, target[None, 2:4],
+            np.array([250.0]))
+    held = simulate(*args, floors=np.array([0.0]))
+    lifted = simulate(*args, floors=np.array([0.0]), floor_release=np.array([500.0]))
+    assert held.position[0, -1, 1] > 200.0  # never back: parallel to the route
+    assert np.all(held.course[0, held.clear_step[0]:] >= -1e-9)
+    assert abs(lifted.position[0, -1, 1]) < 20.0  # back on the route
+    k = int(np.argmax(lifted.course[0] < -1e-3))  # the first heading to port of the floor
+    gap = tpos[0, k] - lifted.position[0, k]
+    assert float(np.hypot(*gap)) >= 500.0 - 10.8 * s.time_step
+    assert float(gap @ (target[2:4] - U * np.array([1.0, 0.0]))) > 0.0  # opening
+    # without floor_release, a NaN floor binds nothing and a finite one everything
+    assert np.allclose(simulate(*args, floors=np.array([math.nan])).position,
+                       simulate(*args).position)

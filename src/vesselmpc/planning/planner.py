@@ -27,7 +27,13 @@ from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.contact import DomainSet
 from vesselmpc.planning.decision import Decision, PlannedTrajectory
-from vesselmpc.planning.prediction import OwnStart, Prediction, select, simulate
+from vesselmpc.planning.prediction import (
+    OwnStart,
+    Prediction,
+    floor_released,
+    select,
+    simulate,
+)
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
@@ -165,12 +171,12 @@ class ScenarioPlanner:
             pred, _ = self._simulate(start, hold, tpos, rows, release)
             geo = costs.geometry(pred, tpos, theading, self.domains.contact,
                                  4.0 * s.action_range)
-        engaged = [i for i, lab in enumerate(self._labels) if lab.situation is not Situation.SAFE]
+        engaged = self._engaged()
         situations = {tg.id: lab.situation.value for tg, lab in zip(self.targets, self._labels,
                                                                     strict=True)}
+        land = self._land(pred, start, hold, tpos, rows, release)
         if not engaged:
             choice, reason, total = self.nominal_index, self._idle_reason(), 0.0
-            land = costs.land_penalty(pred, self.hazards, s)
             if land[self.nominal_index] > 0.0 and np.any(land == 0.0):
                 # the way back to the route runs onto the chart's hazards: the
                 # cheapest behaviour that keeps off them until the route is clear
@@ -181,7 +187,7 @@ class ScenarioPlanner:
                           f"{math.degrees(self.offsets[choice]):+.0f} deg, speed "
                           f"x{self.factors[choice]:.2f} (the route's way back is blocked)")
         else:
-            choice, reason, total = self._choose(t, geo, pred, engaged, rows, start)
+            choice, reason, total = self._choose(t, geo, pred, engaged, rows, start, land)
         if choice != self._current:
             self._since = t
         self._current = choice
@@ -213,19 +219,79 @@ class ScenarioPlanner:
             course += 2.0 * math.pi * round((self._last_course - course) / (2.0 * math.pi))
         return OwnStart(float(x[0]), float(x[1]), course, math.hypot(u, v))
 
+    def _engaged(self) -> list[int]:
+        return [i for i, lab in enumerate(self._labels) if lab.situation is not Situation.SAFE]
+
+    def _floor_release(self, engaged: list[int]) -> FloatArray:
+        """``(len(engaged),)`` m: a rule-17(c) floor stops binding once its target is
+        past and clear at least this far (the release range, and twice the margin
+        beyond the contact distance)."""
+        s = self.settings
+        return np.maximum(s.release_range,
+                          self.domains.mean_contact()[engaged] + 2.0 * s.pass_margin)
+
+    def _floors(self, start: OwnStart, rows: FloatArray, engaged: list[int]) -> FloatArray:
+        """Rule 17(c): the course floors of the engaged targets (NaN: none), rad: those
+        of the stand-on targets neither clearly on own starboard side now (bow to beam:
+        a target near dead astern changes sides when own ship turns to port) nor past
+        and clear (:func:`~vesselmpc.planning.prediction.floor_released`: far enough,
+        the range opening on own course and with the route resumed; a faster ship
+        that has overtaken stays labelled until 1500 m ahead, and its floor must not
+        hold own ship on a parallel track into whatever lies ahead)."""
+        heading = math.atan2(math.sin(start.course), math.cos(start.course))
+        floors = np.array([math.nan if 0.0 <= wrap_angle(math.atan2(
+            rows[i, 1] - start.east, rows[i, 0] - start.north) - heading) <= _STARBOARD_SIDE
+            else self._labels[i].floor for i in engaged], dtype=float)
+        if not np.isfinite(floors).any():
+            return floors
+        s = self.settings
+        here = np.array([[start.north, start.east]])
+        back = float(self.route.los_course(here, s.lookahead, s.max_intercept)[0])
+        own = start.speed * np.array([math.cos(start.course), math.sin(start.course)])
+        rel = rows[engaged, 0:2] - here
+        released = floor_released(rel[None, :, 0], rel[None, :, 1], rows[engaged, 2],
+                                  rows[engaged, 3], own[:1], own[1:],
+                                  np.array([self.route_speed * math.cos(back)]),
+                                  np.array([self.route_speed * math.sin(back)]),
+                                  self._floor_release(engaged))[0]
+        return np.where(released, math.nan, floors)
+
+    def _land(self, pred: Prediction, start: OwnStart, hold: float, tpos: FloatArray,
+              rows: FloatArray, release: FloatArray) -> FloatArray:
+        """``(B,)`` the chart's penalty (:func:`~vesselmpc.planning.cost.land_penalty`)
+        of every behaviour on the path it will take.
+
+        The behaviours' prediction holds the rule-17(c) floors over the whole horizon
+        (the NMPC is not handed a return to port before the label is released). The
+        ship returns to its route once the label is released, so a behaviour whose
+        floor-held path meets the chart is checked again on its path with each floor
+        lifted at its target's predicted release (``simulate(floor_release=...)``):
+        otherwise every starboard alteration for a stand-on target ran straight on
+        into whatever land lay ahead and counted as blocked.
+        """
+        s = self.settings
+        land = costs.land_penalty(pred, self.hazards, s)
+        hit = np.flatnonzero(land > 0.0)
+        engaged = self._engaged()
+        if hit.size == 0 or not engaged:
+            return land
+        floors = self._floors(start, rows, engaged)
+        if not np.isfinite(floors).any():
+            return land
+        again = simulate(self.route, s, start, self.route_speed, self.offsets[hit],
+                         self.factors[hit], self._nominal[hit], hold, tpos[engaged],
+                         rows[engaged, 2:4], release[engaged], floors=floors,
+                         floor_release=self._floor_release(engaged))
+        land[hit] = costs.land_penalty(again, self.hazards, s)
+        return land
+
     def _simulate(self, start: OwnStart, hold: float, tpos: FloatArray, rows: FloatArray,
                   release: FloatArray,
                   resumed: bool = False) -> tuple[Prediction, Prediction | None]:
         """The behaviours' prediction and, with ``resumed`` and a binding rule-17(c)
         floor, the route resumed now without the floors (else None)."""
-        engaged = [i for i, lab in enumerate(self._labels) if lab.situation is not Situation.SAFE]
-        # rule 17(c): the floors of the stand-on targets not clearly on own starboard
-        # side now (bow to beam: a target near dead astern changes sides when own
-        # ship turns to port)
-        heading = math.atan2(math.sin(start.course), math.cos(start.course))
-        floors = np.array([math.nan if 0.0 <= wrap_angle(math.atan2(
-            rows[i, 1] - start.east, rows[i, 0] - start.north) - heading) <= _STARBOARD_SIDE
-            else self._labels[i].floor for i in engaged], dtype=float)
+        engaged = self._engaged()
+        floors = self._floors(start, rows, engaged)
         n_b = self.offsets.size
         if not (resumed and np.isfinite(floors).any()):
             return simulate(self.route, self.settings, start, self.route_speed, self.offsets,
@@ -319,7 +385,8 @@ class ScenarioPlanner:
         return changed
 
     def _choose(self, t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
-                rows: FloatArray, start: OwnStart) -> tuple[int, str, float]:
+                rows: FloatArray, start: OwnStart,
+                land: FloatArray) -> tuple[int, str, float]:
         s = self.settings
         labels = [lab.situation for lab in self._labels]
         port_side = []
@@ -328,7 +395,6 @@ class ScenarioPlanner:
             port_side.append(wrap_angle(math.atan2(rel[1], rel[0]) - start.course) < 0.0)
         trusted = np.array([lab.situation.stand_on and not lab.stand_on_free
                             for lab in self._labels], dtype=bool)
-        land = costs.land_penalty(pred, self.hazards, s)
         risk = costs.risk(geo, pred.t, s, trusted, self._nominal) + land
         rules = costs.colregs_penalty(geo, labels, [lab.stand_on_free for lab in self._labels],
                                       port_side, self.offsets, self._nominal, s)

@@ -14,7 +14,12 @@ Rule 17(c): a target for which own ship is the stand-on vessel and which is on o
 port side carries a *course floor*, own heading when it was labelled; no behaviour
 steers to port of it over the whole horizon (the planner drops the floor once the
 target's label is released or the target is on the starboard side, so the NMPC
-never anticipates a return to the route towards it).
+never anticipates a return to the route towards it). With ``floor_release`` a floor
+binds a behaviour only until its target is, in that behaviour's prediction, past and
+clear as the planner releases labels (at least that far and the range opening both
+on the predicted course and with the route resumed): the path the ship will take
+once the label is released, which the planner checks against the chart (a floor
+held over 900 s ran every starboard alteration straight on into the islands ahead).
 """
 
 from __future__ import annotations
@@ -67,7 +72,8 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
              offsets: FloatArray, factors: FloatArray, nominal: BoolArray, hold_course: float,
              target_position: FloatArray, target_velocity: FloatArray,
              release_distance: FloatArray, floors: FloatArray | None = None,
-             floor_exempt: BoolArray | None = None) -> Prediction:
+             floor_exempt: BoolArray | None = None,
+             floor_release: FloatArray | None = None) -> Prediction:
     """Simulate every behaviour.
 
     Args:
@@ -82,9 +88,14 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
         target_position: ``(K, T+1, 2)`` predictions of the engaged targets.
         target_velocity: ``(K, 2)`` their velocities, m/s.
         release_distance: ``(K,)`` the distance beyond which a target counts as clear, m.
-        floors: rule-17(c) course floors, rad (NaN: none; see the module
-            docstring), binding over the whole horizon.
+        floors: ``(K,)`` rule-17(c) course floors of the engaged targets, rad (NaN:
+            none; see the module docstring), binding over the whole horizon.
         floor_exempt: ``(B,)`` True for behaviours the floors do not bind.
+        floor_release: None (the floors bind throughout), or ``(K,)`` ranges, m:
+            target k's floor stops binding a behaviour from the first step at which
+            target k is at least ``floor_release[k]`` away and its range opens both
+            with own predicted velocity and with the route resumed at route speed
+            (the planner's own test, :func:`floor_released`).
     """
     dt = settings.time_step
     steps = settings.steps
@@ -114,7 +125,18 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
     east = np.full(n_b, start.east)
     u_clear = np.full(n_b, route_speed)
     fl = np.zeros(0) if floors is None else np.asarray(floors, dtype=float).reshape(-1)
-    fl = fl[np.isfinite(fl)]
+    has_floor = np.isfinite(fl)
+    if floor_release is not None and fl.size != n_k:
+        raise ValueError(f"floors: one per engaged target ({n_k}) with floor_release, "
+                         f"got {fl.size}")
+    binding = np.broadcast_to(has_floor, (n_b, fl.size)).copy()  # (B, K) floor holds
+    if floor_release is None:
+        fl = fl[has_floor]
+        binding = binding[:, has_floor]
+    exempt = np.zeros(n_b, dtype=bool) if floor_exempt is None else np.asarray(floor_exempt)
+    binding &= ~exempt[:, None]
+    floor_far = np.zeros(n_k) if floor_release is None else \
+        np.broadcast_to(np.asarray(floor_release, dtype=float), (n_k,))
     for n in range(steps):
         pos[:, n, 0] = north
         pos[:, n, 1] = east
@@ -137,9 +159,14 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
             u_cmd = np.where(clear, u_clear, slow)
         else:
             cmd, u_cmd = los, u_clear
-        if fl.size:
-            floored = _apply_floors(cmd, fl)
-            cmd = floored if floor_exempt is None else np.where(floor_exempt, cmd, floored)
+        if floor_release is not None and binding.any():
+            binding &= ~floor_released(tn[n][None, :] - north[:, None],
+                                       te[n][None, :] - east[:, None], vn, ve,
+                                       u * np.cos(chi), u * np.sin(chi),
+                                       route_speed * np.cos(los), route_speed * np.sin(los),
+                                       floor_far)
+        if binding.any():
+            cmd = _apply_floors(cmd, fl, binding)
         err = (cmd - chi + np.pi) % (2.0 * np.pi) - np.pi
         r = np.minimum(np.maximum(err / tc, -r_max), r_max)
         du = np.minimum(np.maximum((u_cmd - u) / tu, -a_max), a_max)
@@ -157,11 +184,27 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
                       speed=speed, rate=rate, clear_step=clear_step)
 
 
-def _apply_floors(cmd: FloatArray, floors: FloatArray) -> FloatArray:
-    """Raise the commands ``(B,)`` to the rule-17(c) floors ``(K,)`` (finite ones)."""
+def floor_released(dn: FloatArray, de: FloatArray, vn: FloatArray, ve: FloatArray,
+                   own_vn: FloatArray, own_ve: FloatArray, back_vn: FloatArray,
+                   back_ve: FloatArray, far: FloatArray) -> BoolArray:
+    """``(B, K)``: whether a rule-17(c) floor no longer binds: the target (relative
+    position ``dn, de`` ``(B, K)`` m, velocity ``vn, ve`` ``(K,)`` m/s) is at least
+    ``far`` ``(K,)`` m away and its range opens both with own velocity ``(B,)`` and
+    with the route resumed (velocity ``back`` ``(B,)``, m/s): it is past and clear, and
+    a turn back to the route is no action to avoid collision with it."""
+    on = dn * (vn[None, :] - own_vn[:, None]) + de * (ve[None, :] - own_ve[:, None])
+    back = dn * (vn[None, :] - back_vn[:, None]) + de * (ve[None, :] - back_ve[:, None])
+    return np.asarray((on > 0.0) & (back > 0.0) & (dn * dn + de * de >= far[None, :] ** 2),
+                      dtype=bool)
+
+
+def _apply_floors(cmd: FloatArray, floors: FloatArray, binding: BoolArray) -> FloatArray:
+    """Raise the commands ``(B,)`` to the rule-17(c) floors ``(K,)`` where ``binding``
+    ``(B, K)`` (the floor is finite and still holds for that behaviour)."""
     # how far to port of each floor the command is (<= 0: not below it)
-    below = (cmd[:, None] - floors[None, :] + np.pi) % (2.0 * np.pi) - np.pi
-    raise_by = np.maximum(-below, 0.0).max(axis=1)
+    below = (cmd[:, None] - np.where(binding, floors[None, :], 0.0) + np.pi) \
+        % (2.0 * np.pi) - np.pi
+    raise_by = np.where(binding, np.maximum(-below, 0.0), 0.0).max(axis=1)
     return np.asarray(cmd + raise_by, dtype=float)
 
 
