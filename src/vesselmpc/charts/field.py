@@ -39,6 +39,10 @@ class Clearance:
     obstacle_point: tuple[float, float]  # nearest point on the hazard
 
 
+SEG_COLUMNS = 11
+"""Rows of :attr:`ObstacleField.seg_table`."""
+
+
 class ObstacleField:
     """Hazards for a ship of a given draught, and their buffered boundary segments.
 
@@ -74,6 +78,13 @@ class ObstacleField:
         self.seg_start, self.seg_end = start, end
         self.seg_normal = normal  # outward (into the water), unit
         self.seg_part = owner
+        # one contiguous row per component for the slot fill's gathers: start, end,
+        # outward normal, part, and the bounding box
+        self.seg_table = np.ascontiguousarray(np.vstack(
+            [start.T, end.T, normal.T, owner[None].astype(float), np.minimum(start, end).T,
+             np.maximum(start, end).T])) if len(start) else np.zeros((SEG_COLUMNS, 0))
+        """``(SEG_COLUMNS, S)``: ``ax, ay, bx, by, nx, ny, part, min x, min y, max x,
+        max y`` of every buffered segment (``x`` north, ``y`` east, m)."""
         self._seg_tree = shapely.STRtree(shapely.linestrings(
             np.stack([start, end], axis=1)) if len(start) else np.array([], dtype=object))
 

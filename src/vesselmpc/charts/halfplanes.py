@@ -30,9 +30,15 @@ it). Special cases:
   out; the other slots hold the other hazards.
 
 Cost: an STRtree query for the segments whose boxes lie within reach of each seed's
-box, then ``K`` passes over those (stage, segment) pairs for all stages at once; it
-grows with what lies around the path, not with the size of the chart
-(``bench/bench_charts.py``).
+box, less those whose box gap to the seed's box exceeds the reach (a lower bound of
+the distance), then ``K`` passes over those (stage, segment) pairs for all stages at
+once (grouped by stage). The first pass computes the exact nearest points only for
+the pairs whose box gap is within the least seed-start-to-piece-end distance of
+their stage (the others can be neither nearest nor tied), and the rest only for the
+pieces the first plane leaves (about 40 % in an archipelago). It grows with what lies
+around the path, not with the size of the chart (``bench/bench_charts.py``); the
+planes are bit-identical to those of the plain version (``tests/charts/
+test_slot_fill_fast.py``).
 """
 
 from __future__ import annotations
@@ -147,25 +153,33 @@ def fill_slots(field: ObstacleField, positions: np.ndarray, slots: int,
     point_seed = np.append(is_inside[1:], is_inside[-1]) | is_inside
     pairs.collapse_seeds(point_seed)
     # a piece that crosses its seed lies within half the seed's length of a seed end
+    # (the pairs whose box gap allows that, then their distance)
     half = 0.5 * np.hypot(pairs.sx1 - pairs.sx0, pairs.sy1 - pairs.sy0)
-    near = np.flatnonzero(pairs.d <= half + TOLERANCE_M)
+    near = np.flatnonzero(pairs.gap2 <= (half + (TOLERANCE_M + _SPARE_M)) ** 2)
+    near = near[pairs.closest(near)[0] <= half[near] + TOLERANCE_M]
     crossing = near[_segments_cross(pairs.sx0[near], pairs.sy0[near], pairs.sx1[near],
                                     pairs.sy1[near], pairs.ax[near], pairs.ay[near],
                                     pairs.bx[near], pairs.by[near])]
     if crossing.size:
         pairs.collapse_seeds(np.bincount(pairs.stage[crossing], minlength=n_stage) > 0)
-    pairs.keep(pairs.d <= reach_m)
     for j in range(slots):
         if pairs.size == 0:
             break
-        d, qx, qy, sx, sy = pairs.d, pairs.qx, pairs.qy, pairs.sx, pairs.sy
         stage = pairs.stage
+        allowed = None
         if is_inside.any():
             own = pairs.part == inside[stage]
             allowed = np.where(is_inside[stage], own if j == 0 else ~own, True)
-            d = np.where(allowed, d, np.inf)
-        d = np.where(d <= reach_m, d, np.inf)
-        best = _first_minimum(d, stage, n_stage)
+        if j == 0:
+            # the nearest points only for the pairs that could be their stage's
+            # nearest (the others, and what the cut leaves, come after the cut)
+            d, qx, qy, sx, sy, best = pairs.first_nearest(allowed, reach_m, n_stage)
+        else:
+            d, qx, qy, sx, sy = pairs.d, pairs.qx, pairs.qy, pairs.sx, pairs.sy
+            if allowed is not None:
+                d = np.where(allowed, d, np.inf)
+            d = np.where(d <= reach_m, d, np.inf)
+            best = _first_minimum(d, stage, n_stage)
         active = best >= 0
         b = best[active]
         rows = np.flatnonzero(active)
@@ -189,6 +203,8 @@ def fill_slots(field: ObstacleField, positions: np.ndarray, slots: int,
         out.active[rows, j] = True
         # cut away what lies behind the plane, keep the piece in front
         pairs.cut(plane_n[stage, 0], plane_n[stage, 1], plane_c[stage])
+        if j == 0:
+            pairs.all_nearest(reach_m)
     _deep_escapes(out, field, inside, s0)
     return out
 
@@ -216,33 +232,45 @@ def _escape_plane(field: ObstacleField, part: int,
 
 
 def _first_minimum(d: np.ndarray, stage: np.ndarray, n_stage: int) -> np.ndarray:
-    """Per stage, the index of its first finite minimum of ``d``; -1 when none."""
-    lowest = np.full(n_stage, np.inf)
-    np.minimum.at(lowest, stage, d)
-    hit = np.flatnonzero((d == lowest[stage]) & np.isfinite(d))
-    stages, first = np.unique(stage[hit], return_index=True)
+    """Per stage, the index of its first finite minimum of ``d``; -1 when none.
+    ``stage`` is sorted (the pairs are grouped by stage, :class:`_Pairs`)."""
     best = np.full(n_stage, -1, dtype=int)
-    best[stages] = hit[first]
+    if d.size == 0:
+        return best
+    starts = np.flatnonzero(np.concatenate(([True], stage[1:] != stage[:-1])))
+    lowest = np.repeat(np.minimum.reduceat(d, starts), np.diff(np.append(starts, d.size)))
+    hit = np.flatnonzero((d == lowest) & np.isfinite(d))
+    if hit.size:
+        hit_stage = stage[hit]
+        first = np.concatenate(([True], hit_stage[1:] != hit_stage[:-1]))
+        best[hit_stage[first]] = hit[first]
     return best
 
 
+_SPARE_M = 1.0
+"""Spare on the bounds that pick pairs before their exact distance (m): rounding
+must not leave out a pair the exact test would take."""
+
+
 class _Pairs:
-    """(stage, boundary piece) pairs within reach, as flat component arrays, with the
-    nearest points of seed and piece kept up to date (recomputed only for the pieces a
-    cut shortened)."""
+    """(stage, boundary piece) pairs within reach, as flat component arrays grouped by
+    stage (in the spatial query's order within a stage), with the nearest points of
+    seed and piece (``d, qx, qy, sx, sy``), computed once the first plane has cut
+    most pieces away and then only for the pieces a cut shortened."""
 
-    _FIELDS = ("stage", "sx0", "sy0", "sx1", "sy1", "ax", "ay", "bx", "by", "nx", "ny",
-               "part", "d", "qx", "qy", "sx", "sy")
+    _GEOMETRY = ("sx0", "sy0", "sx1", "sy1", "ax", "ay", "bx", "by", "nx", "ny", "part")
+    _NEAREST = ("d", "qx", "qy", "sx", "sy")
 
-    def __init__(self, stage: np.ndarray, seeds: tuple[np.ndarray, ...],
-                 ends: tuple[np.ndarray, ...], normal: tuple[np.ndarray, np.ndarray],
-                 part: np.ndarray) -> None:
+    def __init__(self, stage: np.ndarray, geometry: tuple[np.ndarray, ...],
+                 gap2: np.ndarray) -> None:
         self.stage = stage
-        self.sx0, self.sy0, self.sx1, self.sy1 = seeds
-        self.ax, self.ay, self.bx, self.by = ends
-        self.nx, self.ny = normal
-        self.part = part
+        (self.sx0, self.sy0, self.sx1, self.sy1, self.ax, self.ay, self.bx, self.by,
+         self.nx, self.ny, self.part) = geometry
+        # squared gap between the boxes of the seed as queried and of the piece, m^2:
+        # a lower bound of d^2 until the first cut (a collapsed seed lies in its box)
+        self.gap2 = gap2
         self.d = self.qx = self.qy = self.sx = self.sy = np.zeros(0)
+        self._nearest = False  # d ... sy hold the nearest points of every pair
 
     @property
     def size(self) -> int:
@@ -251,34 +279,84 @@ class _Pairs:
     @classmethod
     def near(cls, field: ObstacleField, s0: np.ndarray, s1: np.ndarray,
              reach: float) -> _Pairs:
-        """Pairs whose segment's box meets the seed's box grown by ``reach``."""
-        stage, seg = field.segments_in_boxes(np.minimum(s0, s1) - reach,
-                                             np.maximum(s0, s1) + reach)
-        start, end, normal = field.seg_start[seg], field.seg_end[seg], field.seg_normal[seg]
-        return cls(stage, (s0[stage, 0], s0[stage, 1], s1[stage, 0], s1[stage, 1]),
-                   (start[:, 0], start[:, 1], end[:, 0], end[:, 1]),
-                   (normal[:, 0], normal[:, 1]), field.seg_part[seg])
+        """Pairs whose segment's box meets the seed's box grown by ``reach``, less
+        those whose boxes lie farther apart than the reach: the gap between the boxes
+        is a lower bound of the distance, so none of them could be kept."""
+        low, high = np.minimum(s0, s1), np.maximum(s0, s1)
+        stage, seg = field.segments_in_boxes(low - reach, high + reach)
+        table = field.seg_table
+        min_x, min_y, max_x, max_y = (table[i][seg] for i in range(7, 11))
+        gap_x = np.maximum(np.maximum(low[stage, 0] - max_x, min_x - high[stage, 0]), 0.0)
+        gap_y = np.maximum(np.maximum(low[stage, 1] - max_y, min_y - high[stage, 1]), 0.0)
+        gap2 = gap_x * gap_x + gap_y * gap_y
+        within = np.flatnonzero(gap2 <= (reach + _SPARE_M) ** 2)
+        stage, seg, gap2 = stage[within], seg[within], gap2[within]
+        if stage.size > 1 and np.any(stage[1:] < stage[:-1]):
+            order = np.argsort(stage, kind="stable")
+            stage, seg, gap2 = stage[order], seg[order], gap2[order]
+        return cls(stage, (s0[stage, 0], s0[stage, 1], s1[stage, 0], s1[stage, 1],
+                           *(table[i][seg] for i in range(6)), field.seg_part[seg]), gap2)
 
     def collapse_seeds(self, point_seed: np.ndarray) -> None:
-        """Seeds of the flagged stages become their start point; the nearest points are
-        (re)computed for their pairs (for every pair on the first call)."""
+        """Seeds of the flagged stages become their start point (before the nearest
+        points are computed)."""
         flag = point_seed[self.stage]
         self.sx1 = np.where(flag, self.sx0, self.sx1)
         self.sy1 = np.where(flag, self.sy0, self.sy1)
-        if self.d.size != self.size:
-            self.d, self.qx, self.qy, self.sx, self.sy = self._closest(slice(None))
-            return
-        rows = np.flatnonzero(flag)
-        for name, value in zip(("d", "qx", "qy", "sx", "sy"), self._closest(rows),
-                               strict=True):
-            getattr(self, name)[rows] = value
+
+    def first_nearest(self, allowed: np.ndarray | None, reach: float,
+                      n_stage: int) -> tuple[np.ndarray, ...]:
+        """For the first plane: per stage, the first pair (in order) at the least
+        distance within ``reach`` among the ``allowed`` ones, and ``(d, qx, qy, sx,
+        sy)`` over all pairs, exact where they can matter (the pairs that could be
+        nearest: box gap within the least distance from the seed's start to a piece
+        end; inf elsewhere).
+
+        A pair left out has a box gap, so a distance, more than the spare beyond a
+        distance some pair of its stage reaches: it is neither the nearest nor tied
+        with it, so the choice is that of the exact distances of all pairs."""
+        dax, day, dbx, dby = self.ax - self.sx0, self.ay - self.sy0, \
+            self.bx - self.sx0, self.by - self.sy0
+        upper2 = np.minimum(dax * dax + day * day, dbx * dbx + dby * dby)
+        if allowed is not None:
+            upper2 = np.where(allowed, upper2, np.inf)
+        lowest = np.full(n_stage, np.inf)
+        starts = np.flatnonzero(np.concatenate(([True], self.stage[1:] != self.stage[:-1])))
+        lowest[self.stage[starts]] = np.minimum.reduceat(upper2, starts)
+        bound = np.minimum(np.sqrt(lowest), reach) + _SPARE_M
+        rows = np.flatnonzero(self.gap2 <= (bound * bound)[self.stage])
+        if allowed is not None:
+            rows = rows[allowed[rows]]
+        near = self.closest(rows)
+        d = np.full(self.size, np.inf)
+        d[rows] = np.where(near[0] <= reach, near[0], np.inf)
+        nearest = [d]
+        for value in near[1:]:
+            full = np.zeros(self.size)
+            full[rows] = value
+            nearest.append(full)
+        return (*nearest, _first_minimum(d, self.stage, n_stage))
+
+    def all_nearest(self, reach: float) -> None:
+        """The nearest points of every pair left, then the pairs beyond ``reach``
+        dropped (a cut only shortens a piece: they never come within it)."""
+        self.d, self.qx, self.qy, self.sx, self.sy = self.closest(slice(None))
+        self._nearest = True
+        self.gap2 = np.zeros(0)  # no longer a bound, and not needed
+        self.keep(self.d <= reach)
 
     def keep(self, mask: np.ndarray) -> None:
         """Drop the pairs where ``mask`` is false."""
-        for name in self._FIELDS:
+        self.stage = self.stage[mask]
+        for name in self._GEOMETRY:
             setattr(self, name, getattr(self, name)[mask])
+        if self._nearest:
+            for name in self._NEAREST:
+                setattr(self, name, getattr(self, name)[mask])
+        else:
+            self.gap2 = self.gap2[mask]
 
-    def _closest(self, rows: slice | np.ndarray) -> tuple[np.ndarray, ...]:
+    def closest(self, rows: slice | np.ndarray) -> tuple[np.ndarray, ...]:
         """Distance seed to piece (pieces do not cross seeds), the nearest point on the
         piece ``(qx, qy)`` and on the seed ``(sx, sy)``, for the pairs ``rows``."""
         ax, ay, bx, by = self.ax[rows], self.ay[rows], self.bx[rows], self.by[rows]
@@ -306,7 +384,7 @@ class _Pairs:
 
     def cut(self, nx: np.ndarray, ny: np.ndarray, c: np.ndarray) -> None:
         """Remove what lies behind each pair's plane ``n . x >= c``, drop dead pairs,
-        update the nearest points of the shortened pieces."""
+        update the nearest points of the shortened pieces (when they are kept)."""
         fa = nx * self.ax + ny * self.ay - c
         fb = nx * self.bx + ny * self.by - c
         alive = (fa > TOLERANCE_M) | (fb > TOLERANCE_M)
@@ -322,9 +400,10 @@ class _Pairs:
         cx, cy = ax + t * (bx - ax), ay + t * (by - ay)
         self.ax[moved], self.ay[moved] = np.where(move_a, cx, ax), np.where(move_a, cy, ay)
         self.bx[moved], self.by[moved] = np.where(move_b, cx, bx), np.where(move_b, cy, by)
-        fresh = self._closest(moved)
-        for name, value in zip(("d", "qx", "qy", "sx", "sy"), fresh, strict=True):
-            getattr(self, name)[moved] = value
+        if self._nearest:
+            fresh = self.closest(moved)
+            for name, value in zip(self._NEAREST, fresh, strict=True):
+                getattr(self, name)[moved] = value
 
 
 def _point_segment(px: np.ndarray, py: np.ndarray, ax: np.ndarray, ay: np.ndarray,
@@ -333,7 +412,7 @@ def _point_segment(px: np.ndarray, py: np.ndarray, ax: np.ndarray, ay: np.ndarra
     dx, dy = bx - ax, by - ay
     length_sq = dx * dx + dy * dy
     t = ((px - ax) * dx + (py - ay) * dy) / np.where(length_sq > 0.0, length_sq, 1.0)
-    t = np.clip(t, 0.0, 1.0)
+    t = np.minimum(np.maximum(t, 0.0), 1.0)
     qx, qy = ax + t * dx, ay + t * dy
     return qx, qy, (px - qx) ** 2 + (py - qy) ** 2
 
