@@ -266,8 +266,9 @@ def test_overtaken_by_a_fast_ship_moves_aside_with_an_island_ahead_and_returns()
     # island ahead to starboard of the route. The rule-17(c) floor (own heading when
     # labelled) used to hold every starboard alteration on a parallel track over the
     # whole 900 s horizon, into the island, so every one counted as blocked and the
-    # ship stopped in front of the overtaker (131 m pass); the floor lifts once the
-    # target is past and clear, so the alteration is open and the ship returns
+    # ship stopped in front of the overtaker (131 m pass); the floor, and the label
+    # with it, lift once the target is past and clear, so the alteration is open and
+    # the ship returns
     island = Obstacle("Holmen island", ObstacleKind.ISLAND, box(1900.0, 250.0, 2600.0, 900.0))
     field = ObstacleField(Chart((island,)), 5.0, 1.0, 50.0)
     p = ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U, [PlannerTarget("T1", radius=40.0)],
@@ -282,6 +283,10 @@ def test_overtaken_by_a_fast_ship_moves_aside_with_an_island_ahead_and_returns()
     assert min(clearance) > 50.0  # the chart's safety distance
     east = [float(s[1]) for _, s, _ in steps]
     assert max(east) > 150.0 and east[-1] < max(east) - 100.0  # back towards the route
+    # the label ends with the floor: no turn to port while T1 is labelled stand-on
+    for _, state, labels in steps:
+        if state[2] < -math.radians(5.0):
+            assert labels["T1"] == "safe"
 
 
 def test_a_floor_binds_until_its_target_is_past_and_clear_in_the_prediction() -> None:

@@ -40,6 +40,7 @@ from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.planning.target_motion import TargetMotion
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 _STARBOARD_SIDE = math.radians(120.0)  # rad: bearings 0..this are "on the starboard side"
 
 
@@ -244,17 +245,23 @@ class ScenarioPlanner:
             else self._labels[i].floor for i in engaged], dtype=float)
         if not np.isfinite(floors).any():
             return floors
+        return np.where(self._released(start, rows, engaged), math.nan, floors)
+
+    def _released(self, start: OwnStart, rows: FloatArray, engaged: list[int]) -> BoolArray:
+        """``(len(engaged),)``: the targets past and clear now
+        (:func:`~vesselmpc.planning.prediction.floor_released`)."""
+        if not engaged:
+            return np.zeros(0, dtype=bool)
         s = self.settings
         here = np.array([[start.north, start.east]])
         back = float(self.route.los_course(here, s.lookahead, s.max_intercept)[0])
         own = start.speed * np.array([math.cos(start.course), math.sin(start.course)])
         rel = rows[engaged, 0:2] - here
-        released = floor_released(rel[None, :, 0], rel[None, :, 1], rows[engaged, 2],
-                                  rows[engaged, 3], own[:1], own[1:],
-                                  np.array([self.route_speed * math.cos(back)]),
-                                  np.array([self.route_speed * math.sin(back)]),
-                                  self._floor_release(engaged))[0]
-        return np.where(released, math.nan, floors)
+        return floor_released(rel[None, :, 0], rel[None, :, 1], rows[engaged, 2],
+                              rows[engaged, 3], own[:1], own[1:],
+                              np.array([self.route_speed * math.cos(back)]),
+                              np.array([self.route_speed * math.sin(back)]),
+                              self._floor_release(engaged))[0]
 
     def _land(self, pred: Prediction, start: OwnStart, hold: float, tpos: FloatArray,
               rows: FloatArray, release: FloatArray) -> FloatArray:
@@ -325,6 +332,8 @@ class ScenarioPlanner:
         changed = False
         self._fresh_give_way = False
         own_v = start.speed * np.array([math.cos(start.course), math.sin(start.course)])
+        engaged_before = self._engaged()
+        released = self._released(start, rows, engaged_before)
         heading = float(own_state[2])
         for k, lab in enumerate(self._labels):
             rel = rows[k, 0:2] - np.array([start.north, start.east])
@@ -376,7 +385,15 @@ class ScenarioPlanner:
                             and rng >= s.release_range
                             and float(resumed.min_distance[0, k]) >= wide
                             and _wide_pass(rel, rows[k, 2:4], own_v, s.horizon, wide))
-            if (opening and rng >= s.release_range and behind and not again) or clear_anyway:
+            # a stand-on target whose rule-17(c) floor has lifted (past and clear: far,
+            # the range opening on own course and with the route resumed) and which
+            # resuming the route would not bring inside the preferred distance: its
+            # label ends with the floor (a faster ship that has overtaken is past and
+            # clear ahead long before the 1500 m of a target not abaft the beam)
+            floor_clear = (lab.situation.stand_on and not again and k in engaged_before
+                           and bool(released[engaged_before.index(k)]))
+            if (opening and rng >= s.release_range and behind and not again) \
+                    or clear_anyway or floor_clear:
                 lab.situation = Situation.SAFE
                 lab.stand_on_free = False
                 lab.floor = math.nan
