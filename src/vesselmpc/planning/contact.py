@@ -38,6 +38,13 @@ class DomainSet:
     margin: FloatArray | None = field(default=None)
     """Growth of every contact distance per prediction step ``(T,)`` m (None: none)."""
 
+    def take(self, index: NDArray[np.int64]) -> DomainSet:
+        """The domains of the targets ``index`` (one per predicted hypothesis)."""
+        return DomainSet(ellipse=self.ellipse, own_radius=self.own_radius,
+                         own_axes=self.own_axes, radii=self.radii[index],
+                         axes=self.axes[index], safety_distance=self.safety_distance,
+                         margin=self.margin)
+
     def mean_contact(self) -> FloatArray:
         """A representative contact distance per target, ``(K,)`` m (used for release)."""
         if not self.ellipse:

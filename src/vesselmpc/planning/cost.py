@@ -84,6 +84,46 @@ def geometry(pred: Prediction, target_position: FloatArray, target_heading: Floa
                     ahead_distance=np.where(crossed & (along_at > 0.0), along_at, np.inf))
 
 
+def worst_case(geo: Geometry, owner: NDArray[np.int64], n_targets: int) -> Geometry:
+    """The geometry of ``n_targets`` targets from that of their hypotheses, the worst
+    hypothesis of each target taken (``geo`` of ``M`` hypotheses, ``owner (M,)`` their
+    targets, ``owner[:n_targets] = 0..n_targets-1``; :class:`~vesselmpc.planning.
+    target_motion.TargetScenarios`).
+
+    At every behaviour and time the distance and contact distance are those of the
+    hypothesis deepest inside (largest ``contact - distance``), so :func:`risk`, a
+    maximum over time, is the maximum over the hypotheses; the CPA and the side of the
+    pass are those of the hypothesis with the closest pass; a bow crossing of any
+    hypothesis counts (the nearest one for ``ahead_distance``). As the cost is a
+    maximum (risk) plus a sum (rules) over targets, it is then the worst over every
+    combination of the targets' hypotheses.
+    """
+    if owner.size == n_targets:
+        return geo
+    full_contact = np.broadcast_to(geo.contact, geo.distance.shape)
+    dist = geo.distance[:, :n_targets].copy()
+    contact = full_contact[:, :n_targets].copy()
+    # which hypothesis is deepest, per behaviour, target and time
+    source = np.broadcast_to(np.arange(n_targets)[None, :, None], dist.shape).copy()
+    ahead = geo.crosses_ahead[:, :n_targets].copy()
+    ahead_d = geo.ahead_distance[:, :n_targets].copy()
+    for m in range(n_targets, owner.size):
+        k = int(owner[m])
+        deeper = full_contact[:, m] - geo.distance[:, m] > contact[:, k] - dist[:, k]
+        dist[:, k] = np.where(deeper, geo.distance[:, m], dist[:, k])
+        contact[:, k] = np.where(deeper, full_contact[:, m], contact[:, k])
+        source[:, k] = np.where(deeper, m, source[:, k])
+        ahead[:, k] |= geo.crosses_ahead[:, m]
+        ahead_d[:, k] = np.minimum(ahead_d[:, k], geo.ahead_distance[:, m])
+    idx = np.argmin(dist - contact, axis=2)
+    min_d = np.take_along_axis(dist, idx[..., None], axis=2)[..., 0]
+    # the hypothesis of the closest pass is deepest at its own CPA: its side there
+    src = np.take_along_axis(source, idx[..., None], axis=2)[..., 0]
+    lateral = np.take_along_axis(geo.lateral_at_cpa, src, axis=1)
+    return Geometry(distance=dist, contact=contact, cpa_index=idx, min_distance=min_d,
+                    lateral_at_cpa=lateral, crosses_ahead=ahead, ahead_distance=ahead_d)
+
+
 def risk(geo: Geometry, t: FloatArray, settings: PlannerSettings,
          trusted: BoolArray | None = None, nominal: BoolArray | None = None) -> FloatArray:
     """Max over targets and time of the discounted domain risk, ``(B,)``.

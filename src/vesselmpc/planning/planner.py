@@ -31,7 +31,7 @@ from vesselmpc.planning.prediction import OwnStart, Prediction, select, simulate
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
-from vesselmpc.planning.target_motion import TargetMotion
+from vesselmpc.planning.target_motion import TargetMotion, TargetScenarios
 
 FloatArray = NDArray[np.float64]
 _STARBOARD_SIDE = math.radians(120.0)  # rad: bearings 0..this are "on the starboard side"
@@ -121,7 +121,7 @@ class ScenarioPlanner:
         self.parallel_index = len(grid) - 1
         self._nominal = np.arange(self.offsets.size) == self.nominal_index
         self._labels = [_Label() for _ in self.targets]
-        self._motion = TargetMotion(len(self.targets))
+        self._motion = TargetMotion(len(self.targets), self.settings.target_motion)
         self._current: int = self.nominal_index
         self._since = -math.inf
         self._last_course: float | None = None
@@ -147,24 +147,23 @@ class ScenarioPlanner:
         start = self._start(own_state)
         t_rel = np.arange(s.steps + 1) * s.time_step
         self._motion.observe(t, rows)  # constant velocity, or a turn in progress
-        tpos = self._motion.predict(rows, t_rel)
-        theading = rows[:, 4]
+        # every target's prediction, and the further hypotheses of a turning one (the
+        # worst is scored: costs.worst_case)
+        scen = self._motion.scenarios(rows, t_rel)
         hold = float(self.route.path_course(np.array([start.north, start.east])))
         release = self.domains.mean_contact() + s.pass_margin
 
-        pred, resumed = self._simulate(start, hold, tpos, rows, release, resumed=True)
-        geo = costs.geometry(pred, tpos, theading, self.domains.contact, 4.0 * s.action_range)
+        pred, resumed = self._simulate(start, hold, scen, rows, release, resumed=True)
+        geo = self._geometry(pred, scen, rows)
         nominal_geo = _row(geo, self.nominal_index)
         # the route resumed now, with no rule-17(c) floor (for releasing stand-on
         # labels); the nominal behaviour itself when no floor binds
-        resumed_geo = nominal_geo if resumed is None else costs.geometry(
-            resumed, tpos, theading, self.domains.contact, 4.0 * s.action_range)
+        resumed_geo = nominal_geo if resumed is None else self._geometry(resumed, scen, rows)
         changed = self._update_labels(t, own_state, start, rows, nominal_geo, pred.t, hold,
                                       resumed_geo)
         if changed:  # the return-to-route rule depends on the engaged targets
-            pred, _ = self._simulate(start, hold, tpos, rows, release)
-            geo = costs.geometry(pred, tpos, theading, self.domains.contact,
-                                 4.0 * s.action_range)
+            pred, _ = self._simulate(start, hold, scen, rows, release)
+            geo = self._geometry(pred, scen, rows)
         engaged = [i for i, lab in enumerate(self._labels) if lab.situation is not Situation.SAFE]
         situations = {tg.id: lab.situation.value for tg, lab in zip(self.targets, self._labels,
                                                                     strict=True)}
@@ -213,12 +212,26 @@ class ScenarioPlanner:
             course += 2.0 * math.pi * round((self._last_course - course) / (2.0 * math.pi))
         return OwnStart(float(x[0]), float(x[1]), course, math.hypot(u, v))
 
-    def _simulate(self, start: OwnStart, hold: float, tpos: FloatArray, rows: FloatArray,
-                  release: FloatArray,
+    def _geometry(self, pred: Prediction, scen: TargetScenarios,
+                  rows: FloatArray) -> costs.Geometry:
+        """The geometry of every behaviour and target, the worst of each target's
+        hypotheses (:func:`~vesselmpc.planning.cost.worst_case`)."""
+        domains = self.domains if scen.single else self.domains.take(scen.owner)
+        geo = costs.geometry(pred, scen.position, rows[scen.owner, 4], domains.contact,
+                             4.0 * self.settings.action_range)
+        return costs.worst_case(geo, scen.owner, len(self.targets))
+
+    def _simulate(self, start: OwnStart, hold: float, scen: TargetScenarios,
+                  rows: FloatArray, release: FloatArray,
                   resumed: bool = False) -> tuple[Prediction, Prediction | None]:
         """The behaviours' prediction and, with ``resumed`` and a binding rule-17(c)
-        floor, the route resumed now without the floors (else None)."""
+        floor, the route resumed now without the floors (else None). A behaviour
+        returns to the route once every hypothesis of every engaged target is past
+        and clear."""
         engaged = [i for i, lab in enumerate(self._labels) if lab.situation is not Situation.SAFE]
+        hyp = np.flatnonzero(np.isin(scen.owner, engaged))  # their hypotheses
+        tpos, tvel = scen.position[hyp], rows[scen.owner[hyp], 2:4]
+        rel_d = release[scen.owner[hyp]]
         # rule 17(c): the floors of the stand-on targets not clearly on own starboard
         # side now (bow to beam: a target near dead astern changes sides when own
         # ship turns to port)
@@ -229,15 +242,15 @@ class ScenarioPlanner:
         n_b = self.offsets.size
         if not (resumed and np.isfinite(floors).any()):
             return simulate(self.route, self.settings, start, self.route_speed, self.offsets,
-                            self.factors, self._nominal, hold, tpos[engaged],
-                            rows[engaged, 2:4], release[engaged], floors=floors), None
+                            self.factors, self._nominal, hold, tpos, tvel, rel_d,
+                            floors=floors), None
         # one more behaviour: the nominal one, exempt from the floors
         n = self.nominal_index
         both = simulate(self.route, self.settings, start, self.route_speed,
                         np.append(self.offsets, self.offsets[n]),
                         np.append(self.factors, self.factors[n]),
-                        np.append(self._nominal, True), hold, tpos[engaged],
-                        rows[engaged, 2:4], release[engaged], floors=floors,
+                        np.append(self._nominal, True), hold, tpos, tvel, rel_d,
+                        floors=floors,
                         floor_exempt=np.arange(n_b + 1) == n_b)
         return select(both, slice(0, n_b)), select(both, slice(n_b, n_b + 1))
 

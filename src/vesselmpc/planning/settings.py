@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, field
 
 from vesselmpc.errors import ConfigError
+from vesselmpc.planning.target_motion import TargetMotionSettings
 from vesselmpc.validation import NonNegative, Section
 
 
@@ -100,6 +101,8 @@ class PlannerSettings:
         max_intercept: largest angle between the return course and the route, rad.
         hold_time: shortest time a new behaviour is held (hysteresis), s.
         weights: the cost weights.
+        target_motion: the targets' turn estimate, its bounded prediction and the
+            straight-on hypothesis of a turning target.
     """
 
     horizon: float = 900.0
@@ -122,6 +125,7 @@ class PlannerSettings:
     max_intercept: float = math.radians(30.0)
     hold_time: float = 120.0
     weights: CostWeights = CostWeights()
+    target_motion: TargetMotionSettings = field(default_factory=TargetMotionSettings)
 
     def __post_init__(self) -> None:
         positive = ("horizon", "time_step", "action_tcpa", "action_range", "turn_rate",

@@ -21,6 +21,21 @@ stays the reported one (an acceleration term, tried, made run 54 of the robustne
 campaign worse: docs/campaigns.md). The prediction is refreshed at every plan, so a
 turn that ends brings the estimate, and the prediction, back to the straight line
 within one window.
+
+A turn seen in the reports may go on or may be about to end, and the bounded turn
+over-predicts the one just as the straight line under-predicts the other (run 38 of
+the robustness campaign). A turning target is therefore predicted under several
+hypotheses (:meth:`TargetMotion.scenarios`): the bounded turn, and that turn cut to
+the ``turn_fractions`` of its duration (default 0 and 1/2: straight on at its reported
+velocity, and a turn that ends halfway; a pass is not monotone in the turn angle, so
+the middle one is not covered by the two ends), and the planner scores the worst of
+them (:func:`vesselmpc.planning.cost.worst_case`): the scenario-based treatment of
+an uncertain obstacle of Johansen, Perez and Cristofaro (2016, IEEE T-ITS 17(12)),
+here with the hypotheses per target. Because the planner's cost is a maximum over
+targets (risk) plus a sum over targets (rules), the worst over the product of every
+target's hypotheses is the sum of the per-target worst cases, so ``K`` targets of
+which ``n`` turn cost ``K + h n`` predicted targets (``h`` further hypotheses), not
+``(h + 1)^n`` scenarios.
 """
 
 from __future__ import annotations
@@ -31,42 +46,73 @@ from dataclasses import dataclass, field
 from typing import Annotated
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 from pydantic import Field
 
 from vesselmpc.conventions import FloatArray, wrap_angle
-from vesselmpc.validation import NonNegative, Positive, check_fields
-
-_TURN_RATE_THRESHOLD = math.radians(0.35)  # rad/s
-_TURN_ANGLE = math.radians(30.0)  # rad
+from vesselmpc.validation import NonNegative, Positive, Section
 
 
 @dataclass(frozen=True)
-class TargetMotionSettings:
-    """The manoeuvre estimate and its bounded prediction (s, rad, m/s).
+class TargetMotionSettings(Section, path="collision.planner.target_motion"):
+    """The manoeuvre estimate, its bounded prediction and its hypotheses (s, deg, m/s).
 
     Attributes:
         window: reports used for the rate estimates, s.
         min_span: the reports must cover at least this much time, s.
         min_reports: ... and number at least this many.
         min_speed: below this speed the course is not used (no turn estimate), m/s.
-        turn_rate_threshold: smallest estimated rate of turn taken as a turn, rad/s.
+        turn_rate_threshold_deg_s: smallest estimated rate of turn taken as a turn,
+            deg/s (:attr:`turn_rate_threshold` in rad/s).
         turn_duration: the turn is predicted to go on for at most this long, s.
-        turn_angle: ... and through at most this angle, rad.
+        turn_angle_deg: ... and through at most this angle, deg (:attr:`turn_angle`).
         substep: integration step of the turning prediction, s.
+        turn_fractions: further hypotheses of a turning target: its bounded turn
+            cut to these fractions (0: straight on from now); the planner scores the
+            worst of them and the full bounded turn (empty: the bounded turn only).
+
+    Also the scenario section ``[collision.planner.target_motion]``: defaults and
+    bounds are these.
     """
 
     window: Positive = 30.0
     min_span: NonNegative = 15.0
     min_reports: Annotated[int, Field(ge=3)] = 4
     min_speed: Positive = 0.5
-    turn_rate_threshold: Positive = _TURN_RATE_THRESHOLD
+    turn_rate_threshold_deg_s: Annotated[float, Field(gt=0.0, le=10.0)] = 0.35
     turn_duration: NonNegative = 60.0
-    turn_angle: NonNegative = _TURN_ANGLE
+    turn_angle_deg: Annotated[float, Field(ge=0.0, le=180.0)] = 30.0
     substep: Positive = 1.0
+    turn_fractions: Annotated[tuple[Annotated[float, Field(ge=0.0, lt=1.0)], ...],
+                              Field(max_length=4)] = (0.0, 0.5)
 
-    def __post_init__(self) -> None:
-        check_fields(self, "target_motion")
+    @property
+    def turn_rate_threshold(self) -> float:
+        """Smallest estimated rate of turn taken as a turn, rad/s."""
+        return math.radians(self.turn_rate_threshold_deg_s)
+
+    @property
+    def turn_angle(self) -> float:
+        """Largest predicted course change of a turn, rad."""
+        return math.radians(self.turn_angle_deg)
+
+
+@dataclass(frozen=True)
+class TargetScenarios:
+    """Predicted positions of ``M >= K`` target hypotheses (m), ``position (M, T, 2)``.
+
+    Rows ``0..K-1`` are every target's own prediction (the bounded turn, or constant
+    velocity); the rows after them are further hypotheses (straight on) of turning
+    targets; ``owner (M,)`` is the target each row belongs to (``owner[:K] = 0..K-1``).
+    """
+
+    position: FloatArray
+    owner: NDArray[np.int64]
+
+    @property
+    def single(self) -> bool:
+        """True when every target has one prediction (``M == K``)."""
+        return bool(self.owner.size == 0 or self.owner.size == int(self.owner.max()) + 1)
 
 
 @dataclass(frozen=True)
@@ -149,12 +195,31 @@ class TargetMotion:
                 pos[k] = predict_manoeuvre(rows[k], m, t_rel, self.settings)
         return pos
 
+    def scenarios(self, rows: ArrayLike, t_rel: ArrayLike) -> TargetScenarios:
+        """Every target's prediction (:meth:`predict`) and after them every turning
+        target's further hypotheses, its turn cut to the ``turn_fractions`` (see
+        :class:`TargetScenarios`)."""
+        rows = np.asarray(rows, dtype=float).reshape(-1, 5)
+        t_rel = np.asarray(t_rel, dtype=float)
+        pos = [self.predict(rows, t_rel)]
+        owner = list(range(rows.shape[0]))
+        for k, m in enumerate(self.manoeuvres):
+            if m.straight:
+                continue
+            for fraction in self.settings.turn_fractions:
+                pos.append(predict_manoeuvre(rows[k], m, t_rel, self.settings,
+                                             fraction)[None])
+                owner.append(k)
+        return TargetScenarios(position=np.concatenate(pos),
+                               owner=np.asarray(owner, dtype=np.int64))
+
 
 def predict_manoeuvre(row: FloatArray, m: Manoeuvre, t_rel: FloatArray,
-                      s: TargetMotionSettings) -> FloatArray:
+                      s: TargetMotionSettings, fraction: float = 1.0) -> FloatArray:
     """Positions ``(T, 2)`` (m) of one target ``[north, east, v_north, v_east, heading]``
-    turning at ``m.turn_rate`` at its reported speed within the bounds of ``s``, then
-    straight on; at ``t_rel`` s from now."""
+    turning at ``m.turn_rate`` at its reported speed within the bounds of ``s`` (times
+    ``fraction`` of the bounded turn's duration), then straight on; at ``t_rel`` s from
+    now."""
     end = float(t_rel[-1])
     n = max(1, math.ceil(end / s.substep - 1e-9))
     tau = np.linspace(0.0, end, n + 1)
@@ -162,7 +227,7 @@ def predict_manoeuvre(row: FloatArray, m: Manoeuvre, t_rel: FloatArray,
     course0 = math.atan2(row[3], row[2])
     turn_time = 0.0
     if m.turn_rate != 0.0:
-        turn_time = min(s.turn_duration, s.turn_angle / abs(m.turn_rate))
+        turn_time = fraction * min(s.turn_duration, s.turn_angle / abs(m.turn_rate))
     course = course0 + m.turn_rate * np.minimum(tau, turn_time)
     vn, ve = speed0 * np.cos(course), speed0 * np.sin(course)
     step = np.diff(tau)

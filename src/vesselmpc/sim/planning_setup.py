@@ -57,7 +57,7 @@ def planner_settings(cfg: schema.PlannerConfig) -> PlannerSettings:
         speed_time_constant=cfg.speed_time_constant, acceleration=cfg.acceleration,
         lookahead=cfg.lookahead, max_intercept=math.radians(cfg.max_intercept_deg),
         hold_time=cfg.hold_time,
-        weights=cfg.weights)
+        weights=cfg.weights, target_motion=cfg.target_motion)
 
 
 def build_planning(scenario: schema.Scenario, vessel: VesselSpec, nominal: Reference,

@@ -39,6 +39,7 @@ from vesselmpc.models.actuators import ActuatorDynamics
 from vesselmpc.models.library import vessel_names
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.settings import CostWeights
+from vesselmpc.planning.target_motion import TargetMotionSettings
 from vesselmpc.sim.geodetic import resolve_geodetic
 from vesselmpc.sim.sensors import Sensors
 from vesselmpc.validation import Finite, NonNegative, Positive, Strict
@@ -413,7 +414,9 @@ class PlannerConfig(Strict):
     (or the pass half that time away) (rule 17(a)(ii)/(b)). ``turn_rate_deg_s``,
     ``course_time_constant``, ``speed_time_constant`` (s) and ``acceleration`` (m/s^2)
     shape the own-ship response model; ``lookahead`` (m) and ``max_intercept_deg`` the
-    line-of-sight return to the route.
+    line-of-sight return to the route. ``[collision.planner.target_motion]``: the
+    targets' rate-of-turn estimate from their reports, the bounded prediction of a turn
+    in progress and its straight-on hypothesis (the worse of the two is scored).
     """
 
     horizon: Annotated[float, Field(ge=60.0, le=3600.0)] = 900.0
@@ -439,6 +442,7 @@ class PlannerConfig(Strict):
     max_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 30.0
     hold_time: NonNegative = 120.0
     weights: CostWeights = CostWeights()
+    target_motion: TargetMotionSettings = TargetMotionSettings()
 
     @model_validator(mode="after")
     def _behaviours(self) -> PlannerConfig:
