@@ -1,4 +1,5 @@
-"""The planner's target prediction: constant velocity, or a turn in progress."""
+"""The planner's target prediction: constant velocity, or a turn in progress, and its
+hypotheses (the scenario set, the worst scored)."""
 
 import math
 
@@ -7,8 +8,13 @@ import pytest
 
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.errors import ConfigError
+from vesselmpc.planning import cost as costs
+from vesselmpc.planning.contact import DomainSet
+from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
+from vesselmpc.planning.prediction import Prediction
 from vesselmpc.planning.route import Route
+from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.planning.target_motion import (
     Manoeuvre,
     TargetMotion,
@@ -173,3 +179,124 @@ def test_the_planner_acts_for_a_target_turning_onto_its_route() -> None:
     assert d_turn.engaged == ("T1",)
     assert d_turn.manoeuvring
     assert turning._motion.manoeuvres[0].turn_rate > 0.0
+
+
+def test_a_turning_target_has_its_turn_cut_short_as_further_hypotheses() -> None:
+    """The scenario set: the bounded turn, the same turn ended halfway, and straight on."""
+    rate = math.radians(0.8)
+    motion = TargetMotion(2)  # T1 straight, T2 turning
+    for k in range(18):
+        t = k * DT
+        rows = np.array([[100.0 + 3.0 * t, -50.0 + 4.0 * t, 3.0, 4.0, 0.9273],
+                         turning_row(t, rate, t_turn=20.0)])
+        motion.observe(t, rows)
+    scen = motion.scenarios(rows, T_REL)
+    assert motion.manoeuvres[0].straight and not motion.manoeuvres[1].straight
+    s = motion.settings
+    assert s.turn_fractions == (0.0, 0.5)
+    np.testing.assert_array_equal(scen.owner, [0, 1, 1, 1])
+    assert not scen.single
+    np.testing.assert_array_equal(scen.position[:2], motion.predict(rows, T_REL))
+    # fraction 0: straight on at the reported velocity (the constant-velocity line)
+    cv = rows[1, 0:2] + rows[1, 2:4] * T_REL[:, None]
+    np.testing.assert_allclose(scen.position[2], cv, atol=1e-6)
+    # fraction 1/2: on the arc for half the bounded turn, then straight on the course
+    # halfway through it
+    half = 0.5 * min(s.turn_duration, s.turn_angle / motion.manoeuvres[1].turn_rate)
+    late = scen.position[3][half + 1.0 < T_REL]
+    step = np.diff(late, axis=0)
+    np.testing.assert_allclose(np.arctan2(step[:, 1], step[:, 0]),
+                               rows[1, 4] + motion.manoeuvres[1].turn_rate * half, atol=1e-9)
+    # without further hypotheses: one prediction per target
+    single = TargetMotion(2, TargetMotionSettings(turn_fractions=()))
+    for k in range(18):
+        t = k * DT
+        single.observe(t, np.array([[100.0 + 3.0 * t, -50.0 + 4.0 * t, 3.0, 4.0, 0.9273],
+                                    turning_row(t, rate, t_turn=20.0)]))
+    assert single.scenarios(rows, T_REL).single
+
+
+def test_the_turn_settings_are_in_degrees_and_checked() -> None:
+    s = TargetMotionSettings(turn_rate_threshold_deg_s=0.5, turn_angle_deg=20.0)
+    assert s.turn_rate_threshold == pytest.approx(math.radians(0.5))
+    assert s.turn_angle == pytest.approx(math.radians(20.0))
+    with pytest.raises(ConfigError, match=r"collision\.planner\.target_motion\.turn_fractions"):
+        TargetMotionSettings(turn_fractions=(1.0,))  # the full turn is always a hypothesis
+    with pytest.raises(ConfigError, match=r"target_motion\.turn_angle_deg"):
+        TargetMotionSettings(turn_angle_deg=-1.0)
+
+
+def test_the_plan_keeps_clear_of_a_turning_target_that_stops_turning() -> None:
+    """A crossing give-way situation: a ship 3 km ahead and 1.5 km to starboard, heading
+    south-west, turning to port. Scored against its turn alone the chosen alteration
+    passes within the domain of where the target goes if it stops turning now; with
+    the scenario set (default) the plan keeps the preferred distance from that too."""
+    u = 5.0
+    route = Route([[0.0, 0.0], [30000.0, 0.0]])
+
+    def make(settings: TargetMotionSettings) -> ScenarioPlanner:
+        return ScenarioPlanner(route, u, [PlannerTarget("T1", radius=40.0)],
+                               own_radius=40.0, safety_distance=20.0,
+                               settings=PlannerSettings(target_motion=settings))
+
+    def target(t: float) -> np.ndarray:
+        r = turning_row(t, -math.radians(0.8), speed=6.0, course0=math.radians(225.0),
+                        t_turn=15.0)
+        r[0:2] += np.array([3000.0, 1500.0])
+        return r
+
+    turn_only, scenario_set = make(TargetMotionSettings(turn_fractions=())), make(
+        TargetMotionSettings())
+    for k in range(9):
+        t = k * DT
+        own = np.array([u * t, 0.0, 0.0, u, 0.0, 0.0])
+        d_turn = turn_only.plan(t, own, target(t)[None, :])
+        d_set = scenario_set.plan(t, own, target(t)[None, :])
+    assert scenario_set._motion.manoeuvres[0].turn_rate < 0.0  # the turn is seen
+    now = target(t)
+    straight = now[None, 0:2] + now[None, 2:4] * (d_set.trajectory.t - t)[:, None]
+
+    def pass_straight(d: Decision) -> float:
+        return float(np.min(np.hypot(d.trajectory.north - straight[:, 0],
+                                     d.trajectory.east - straight[:, 1])))
+
+    contact = 40.0 + 40.0 + 20.0
+    preferred = contact + PlannerSettings().pass_margin
+    assert pass_straight(d_turn) < contact
+    assert pass_straight(d_set) >= preferred
+    assert d_set.manoeuvring and d_set.course_offset > 0.0  # to starboard, as give-way
+
+
+def test_the_worst_hypothesis_of_each_target_is_scored() -> None:
+    """Two behaviours (north, east) against one target with two hypotheses (one
+    through each behaviour's path) and a second target: the worst-case geometry has
+    each behaviour's closest hypothesis, and its risk is the larger of the two."""
+    t = np.arange(31) * 10.0
+    own = np.zeros((2, t.size, 2))
+    own[0, :, 0] = 5.0 * t  # north
+    own[1, :, 1] = 5.0 * t  # east
+    course = np.array([np.zeros(t.size), np.full(t.size, 0.5 * math.pi)])
+    pred = Prediction(t=t, position=own, course=course, speed=np.full((2, t.size), 5.0),
+                      rate=np.zeros((2, t.size)), clear_step=np.zeros(2, dtype=np.int64))
+    far = np.full((t.size, 2), 5000.0)
+    hyp_north = np.column_stack([5.0 * t[::-1], np.zeros(t.size)])  # meets behaviour 0
+    hyp_east = np.column_stack([np.zeros(t.size), 5.0 * t[::-1]])  # meets behaviour 1
+    positions = np.stack([hyp_north, far, hyp_east])  # T1, T2, then T1's second
+    owner = np.array([0, 1, 0], dtype=np.int64)
+    domains = DomainSet(ellipse=False, own_radius=40.0, own_axes=(0.0, 0.0),
+                        radii=np.array([40.0, 40.0]), axes=np.zeros((2, 2)),
+                        safety_distance=20.0)
+    settings = PlannerSettings()
+    geo = costs.geometry(pred, positions, np.zeros(3), domains.take(owner).contact, 1e4)
+    worst = costs.worst_case(geo, owner, 2)
+    assert worst.min_distance.shape == (2, 2)
+    # each behaviour meets T1 under one of its hypotheses
+    assert np.all(worst.min_distance[:, 0] < 100.0)
+    np.testing.assert_allclose(worst.min_distance[:, 1], geo.min_distance[:, 1])
+    one = [costs.geometry(pred, positions[[m, 1]], np.zeros(2), domains.contact, 1e4)
+           for m in (0, 2)]
+    np.testing.assert_allclose(costs.risk(worst, t, settings),
+                               np.maximum(costs.risk(one[0], t, settings),
+                                          costs.risk(one[1], t, settings)))
+    # a single prediction per target is returned as it is
+    assert costs.worst_case(one[0], np.arange(2, dtype=np.int64), 2) is one[0]
