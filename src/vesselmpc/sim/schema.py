@@ -416,7 +416,8 @@ class PlannerConfig(Strict):
     shape the own-ship response model; ``lookahead`` (m) and ``max_intercept_deg`` the
     line-of-sight return to the route. ``[collision.planner.target_motion]``: the
     targets' rate-of-turn estimate from their reports, the bounded prediction of a turn
-    in progress and its straight-on hypothesis (the worse of the two is scored).
+    in progress and its further hypotheses (the turn cut short to ``turn_fractions``
+    of it, 0 = straight on; the worst of them is scored).
     """
 
     horizon: Annotated[float, Field(ge=60.0, le=3600.0)] = 900.0
