@@ -37,10 +37,11 @@ from vesselmpc.planning.prediction import (
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
-from vesselmpc.planning.target_motion import TargetMotion
+from vesselmpc.planning.target_motion import TargetMotion, TargetScenarios
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.intp]
 _STARBOARD_SIDE = math.radians(120.0)  # rad: bearings 0..this are "on the starboard side"
 # rad: own course within this of the route's course is on it (for the labels' reference)
 _ON_COURSE = math.radians(5.0)
@@ -133,7 +134,7 @@ class ScenarioPlanner:
         self.parallel_index = len(grid) - 1
         self._nominal = np.arange(self.offsets.size) == self.nominal_index
         self._labels = [_Label() for _ in self.targets]
-        self._motion = TargetMotion(len(self.targets))
+        self._motion = TargetMotion(len(self.targets), self.settings.target_motion)
         self._current: int = self.nominal_index
         self._since = -math.inf
         self._last_course: float | None = None
@@ -159,28 +160,27 @@ class ScenarioPlanner:
         start = self._start(own_state)
         t_rel = np.arange(s.steps + 1) * s.time_step
         self._motion.observe(t, rows)  # constant velocity, or a turn in progress
-        tpos = self._motion.predict(rows, t_rel)
-        theading = rows[:, 4]
+        # every target's prediction, and the further hypotheses of a turning one (the
+        # worst is scored: costs.worst_case)
+        scen = self._motion.scenarios(rows, t_rel)
         hold = float(self.route.path_course(np.array([start.north, start.east])))
         release = self.domains.mean_contact() + s.pass_margin
 
-        pred, resumed = self._simulate(start, hold, tpos, rows, release, resumed=True)
-        geo = costs.geometry(pred, tpos, theading, self.domains.contact, 4.0 * s.action_range)
+        pred, resumed = self._simulate(start, hold, scen, rows, release, resumed=True)
+        geo = self._geometry(pred, scen, rows)
         nominal_geo = _row(geo, self.nominal_index)
         # the route resumed now, with no rule-17(c) floor (for releasing stand-on
         # labels); the nominal behaviour itself when no floor binds
-        resumed_geo = nominal_geo if resumed is None else costs.geometry(
-            resumed, tpos, theading, self.domains.contact, 4.0 * s.action_range)
+        resumed_geo = nominal_geo if resumed is None else self._geometry(resumed, scen, rows)
         changed = self._update_labels(t, own_state, start, rows, nominal_geo, pred.t, hold,
                                       resumed_geo)
         if changed:  # the return-to-route rule depends on the engaged targets
-            pred, _ = self._simulate(start, hold, tpos, rows, release)
-            geo = costs.geometry(pred, tpos, theading, self.domains.contact,
-                                 4.0 * s.action_range)
+            pred, _ = self._simulate(start, hold, scen, rows, release)
+            geo = self._geometry(pred, scen, rows)
         engaged = self._engaged()
         situations = {tg.id: lab.situation.value for tg, lab in zip(self.targets, self._labels,
                                                                     strict=True)}
-        land = self._land(pred, start, hold, tpos, rows, release)
+        land = self._land(pred, start, hold, scen, rows, release)
         if not engaged:
             choice, reason, total = self.nominal_index, self._idle_reason(), 0.0
             if land[self.nominal_index] > 0.0 and np.any(land == 0.0):
@@ -268,7 +268,7 @@ class ScenarioPlanner:
                               np.array([self.route_speed * math.sin(back)]),
                               self._floor_release(engaged))[0]
 
-    def _land(self, pred: Prediction, start: OwnStart, hold: float, tpos: FloatArray,
+    def _land(self, pred: Prediction, start: OwnStart, hold: float, scen: TargetScenarios,
               rows: FloatArray, release: FloatArray) -> FloatArray:
         """``(B,)`` the chart's penalty (:func:`~vesselmpc.planning.cost.land_penalty`)
         of every behaviour on the path it will take.
@@ -290,41 +290,56 @@ class ScenarioPlanner:
         floors = self._floors(start, rows, engaged)
         if not np.isfinite(floors).any():
             return land
+        hyp, idx = _hypotheses(scen, engaged)
+        owner = scen.owner[hyp]
         again = simulate(self.route, s, start, self.route_speed, self.offsets[hit],
-                         self.factors[hit], self._nominal[hit], hold, tpos[engaged],
-                         rows[engaged, 2:4], release[engaged], floors=floors,
-                         pass_astern=self._pass_astern(engaged),
-                         floor_release=self._floor_release(engaged))
+                         self.factors[hit], self._nominal[hit], hold, scen.position[hyp],
+                         rows[owner, 2:4], release[owner], floors=floors[idx],
+                         pass_astern=self._pass_astern(engaged)[idx],
+                         floor_release=self._floor_release(engaged)[idx])
         land[hit] = costs.land_penalty(again, self.hazards, s)
         return land
+
+    def _geometry(self, pred: Prediction, scen: TargetScenarios,
+                  rows: FloatArray) -> costs.Geometry:
+        """The geometry of every behaviour and target, the worst of each target's
+        hypotheses (:func:`~vesselmpc.planning.cost.worst_case`)."""
+        domains = self.domains if scen.single else self.domains.take(scen.owner)
+        geo = costs.geometry(pred, scen.position, rows[scen.owner, 4], domains.contact,
+                             4.0 * self.settings.action_range)
+        return costs.worst_case(geo, scen.owner, len(self.targets))
 
     def _pass_astern(self, engaged: list[int]) -> BoolArray:
         """``(K,)`` the engaged targets that also count as clear when the straight
         return passes astern of them (the stand-on ones, :func:`simulate`)."""
         return np.array([self._labels[i].situation.stand_on for i in engaged], dtype=bool)
 
-    def _simulate(self, start: OwnStart, hold: float, tpos: FloatArray, rows: FloatArray,
-                  release: FloatArray,
+    def _simulate(self, start: OwnStart, hold: float, scen: TargetScenarios,
+                  rows: FloatArray, release: FloatArray,
                   resumed: bool = False) -> tuple[Prediction, Prediction | None]:
         """The behaviours' prediction and, with ``resumed`` and a binding rule-17(c)
-        floor, the route resumed now without the floors (else None)."""
+        floor, the route resumed now without the floors (else None). A behaviour
+        returns to the route once every hypothesis of every engaged target is past
+        and clear."""
         engaged = self._engaged()
+        hyp, idx = _hypotheses(scen, engaged)
+        tpos, tvel = scen.position[hyp], rows[scen.owner[hyp], 2:4]
+        rel_d = release[scen.owner[hyp]]
         floors = self._floors(start, rows, engaged)
-        astern = self._pass_astern(engaged)
+        astern = self._pass_astern(engaged)[idx]
         n_b = self.offsets.size
         if not (resumed and np.isfinite(floors).any()):
             return simulate(self.route, self.settings, start, self.route_speed, self.offsets,
-                            self.factors, self._nominal, hold, tpos[engaged],
-                            rows[engaged, 2:4], release[engaged], floors=floors,
-                            pass_astern=astern), None
+                            self.factors, self._nominal, hold, tpos, tvel, rel_d,
+                            floors=floors, pass_astern=astern), None
         # one more behaviour: the nominal one, exempt from the floors
         n = self.nominal_index
         both = simulate(self.route, self.settings, start, self.route_speed,
                         np.append(self.offsets, self.offsets[n]),
                         np.append(self.factors, self.factors[n]),
-                        np.append(self._nominal, True), hold, tpos[engaged],
-                        rows[engaged, 2:4], release[engaged], floors=floors,
-                        floor_exempt=np.arange(n_b + 1) == n_b, pass_astern=astern)
+                        np.append(self._nominal, True), hold, tpos, tvel, rel_d,
+                        floors=floors, floor_exempt=np.arange(n_b + 1) == n_b,
+                        pass_astern=astern)
         return select(both, slice(0, n_b)), select(both, slice(n_b, n_b + 1))
 
     def _update_labels(self, t: float, own_state: FloatArray, start: OwnStart,
@@ -542,3 +557,10 @@ def _wide_pass(rel: FloatArray, target_v: FloatArray, own_v: FloatArray, horizon
     least ``distance`` m."""
     t = min(max(float(closest_approach((0.0, 0.0), own_v, rel, target_v).tcpa), 0.0), horizon)
     return float(np.hypot(*(rel + (target_v - own_v) * t))) >= distance
+
+
+def _hypotheses(scen: TargetScenarios, engaged: list[int]) -> tuple[IntArray, IntArray]:
+    """The hypotheses of the engaged targets (indices into ``scen``) and, for each,
+    its target's place in ``engaged`` (ascending target indices)."""
+    hyp = np.flatnonzero(np.isin(scen.owner, engaged))
+    return hyp, np.searchsorted(np.asarray(engaged, dtype=int), scen.owner[hyp])
