@@ -11,6 +11,7 @@ import pytest
 from shapely.geometry import Point, box
 
 from vesselmpc.charts import Chart, Obstacle, ObstacleField, ObstacleKind
+from vesselmpc.colav.colregs import Situation
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
 from vesselmpc.planning.prediction import OwnStart, simulate
 from vesselmpc.planning.robust import RobustMargin
@@ -318,10 +319,11 @@ def test_overtaken_by_a_fast_ship_moves_aside_with_an_island_ahead_and_returns()
     assert min(clearance) > 50.0  # the chart's safety distance
     east = [float(s[1]) for _, s, _ in steps]
     assert max(east) > 150.0 and east[-1] < max(east) - 100.0  # back towards the route
-    # the label ends with the floor: no turn to port while T1 is labelled stand-on
-    for _, state, labels in steps:
+    # the turn back to port comes once the overtaker is past (ahead of own ship): an
+    # overtaken ship has no rule-17(c) floor, but must not turn across its path
+    for t, state, _ in steps:
         if state[2] < -math.radians(5.0):
-            assert labels["T1"] == "safe"
+            assert advance(rows, t)[0, 0] > state[0]  # T1 ahead: past abeam
 
 
 def test_a_floor_binds_until_its_target_is_past_and_clear_in_the_prediction() -> None:
@@ -348,3 +350,17 @@ def test_a_floor_binds_until_its_target_is_past_and_clear_in_the_prediction() ->
     # without floor_release, a NaN floor binds nothing and a finite one everything
     assert np.allclose(simulate(*args, floors=np.array([math.nan])).position,
                        simulate(*args).position)
+
+
+def test_the_rule_17c_floor_binds_a_crossing_stand_on_label_only() -> None:
+    """Rule 17(c) forbids a port turn for a vessel on own port side "in a crossing
+    situation": a crossing stand-on label sets the floor (own heading then), an
+    overtaken one does not (the ship being overtaken may move aside to port)."""
+    crossing = planner(1)
+    crossing.plan(0.0, OWN, np.array([row(45.0, U, 400.0)]))
+    assert crossing._labels[0].situation is Situation.CROSSING_STAND_ON
+    assert crossing._labels[0].floor == pytest.approx(float(OWN[2]))
+    overtaken = planner(1)
+    overtaken.plan(0.0, OWN, np.array([row(0.0, 1.8 * U, 300.0, -5.0)]))
+    assert overtaken._labels[0].situation is Situation.OVERTAKEN
+    assert math.isnan(overtaken._labels[0].floor)

@@ -90,6 +90,10 @@ def test_port_turn_for_a_stand_on_target_on_the_port_side_is_flagged() -> None:
     labels = {"T1": [(0.0, "safe"), (400.0, "crossing_stand_on")]}
     assert seamanship_metrics(record(port, [tgt], labels))["port_turns_17c"] == 1
     assert seamanship_metrics(record(starboard, [tgt], labels))["port_turns_17c"] == 0
+    # rule 17(c) is written for a crossing situation: the same port turn with the
+    # target labelled overtaken (own ship stand-on under rule 13) is not flagged
+    overtaken = {"T1": [(0.0, "safe"), (400.0, "overtaken")]}
+    assert seamanship_metrics(record(port, [tgt], overtaken))["port_turns_17c"] == 0
 
 
 def test_crossing_ahead_of_a_give_way_target_is_measured() -> None:

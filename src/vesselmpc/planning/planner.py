@@ -396,7 +396,10 @@ class ScenarioPlanner:
                     lab.situation = previous if lab.repeat and previous is not None \
                         else situation
                     lab.stand_on_free = False
-                    lab.floor = heading if lab.situation.stand_on else math.nan
+                    # rule 17(c) binds "in a crossing situation" only: a ship being
+                    # overtaken may turn to port out of the overtaker's way (rule 17(a)(ii))
+                    lab.floor = heading if lab.situation is Situation.CROSSING_STAND_ON \
+                        else math.nan
                     self._fresh_give_way |= lab.situation.give_way and not lab.repeat
                     lab.history.append((t, lab.situation.value))
                     changed = True

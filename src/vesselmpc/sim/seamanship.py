@@ -13,8 +13,10 @@ when the surge speed is near zero):
   target's range then, ``tcpa_s`` the constant-velocity time to the CPA then,
   ``side`` the side of the excursion, ``size_deg`` the largest heading change on that
   side within ``ALTERATION_WINDOW_S`` of the start.
-- *rule-17(c) port turn*: while a target is labelled stand-on and lies on own port
-  side, own heading goes more than the threshold to port of its heading at the label.
+- *rule-17(c) port turn*: while a target is labelled crossing stand-on (rule 17(c)
+  is written for "a crossing situation"; an overtaken ship may turn either way) and
+  lies on own port side, own heading goes more than the threshold to port of its
+  heading at the label.
 - *speed excursions*: control steps with surge speed outside ``[min_surge_speed,
   max_surge_ratio x route speed]`` of the scenario's envelope; *rate-of-turn
   excursions*: steps with ``|r|`` above its bound (2 % tolerance); steps the
@@ -44,7 +46,7 @@ ALTERATION_WINDOW_S = 300.0
 BACK_ON_ROUTE_M = 50.0
 BACK_ON_ROUTE_S = 600.0
 _TOLERANCE = 0.02
-_STAND_ON = ("crossing_stand_on", "overtaken")
+_RULE_17C = ("crossing_stand_on",)  # the labels rule 17(c) binds
 
 
 def _polyline_distance(points: FloatArray, path: FloatArray) -> FloatArray:
@@ -185,7 +187,7 @@ def seamanship_metrics(record: SimulationRecord) -> dict[str, Any]:
                     "side": "starboard" if side > 0 else "port",
                     "size_deg": float(np.degrees(np.max(side * seg)))}
             for t_a, t_b, label in ivs:
-                if label not in _STAND_ON:
+                if label not in _RULE_17C:
                     continue
                 sel = (ft >= t_a) & (ft <= t_b)
                 if not np.any(sel):
