@@ -28,28 +28,31 @@ from vesselmpc.conventions import wrap_angle
 from vesselmpc.errors import ConfigError
 from vesselmpc.models.library import get_vessel
 from vesselmpc.paths import campaign_dir
+from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.sim.loader import load_scenario
+from vesselmpc.sim.seamanship import BACK_ON_ROUTE_S
 
 CFG = GeneratorConfig(min_targets=1, max_targets=3, domains=["circle", "ellipse"])
+DURATION = CFG.tcpa[1] + CFG.post_cpa  # s: the shortest run the default draws fit in
 SPEC = get_vessel("abdelaal2018")
 
 
 def test_same_seed_same_scenarios_and_runs_are_independent_of_the_count() -> None:
-    a = generate_scenarios(CFG, seed=7, runs=12, duration=900.0, name="t")
-    b = generate_scenarios(CFG, seed=7, runs=12, duration=900.0, name="t")
+    a = generate_scenarios(CFG, seed=7, runs=12, duration=DURATION, name="t")
+    b = generate_scenarios(CFG, seed=7, runs=12, duration=DURATION, name="t")
     assert [g.run_id for g in a] == [g.run_id for g in b]
     assert [g.data for g in a] == [g.data for g in b]
     assert [g.scenario for g in a] == [g.scenario for g in b]
-    first = generate_scenarios(CFG, seed=7, runs=4, duration=900.0, name="t")
+    first = generate_scenarios(CFG, seed=7, runs=4, duration=DURATION, name="t")
     assert [g.data for g in first] == [g.data for g in a[:4]]
-    later = generate_scenario(CFG, seed=7, index=9, duration=900.0, name="t")
+    later = generate_scenario(CFG, seed=7, index=9, duration=DURATION, name="t")
     assert later.data == a[9].data
-    other = generate_scenarios(CFG, seed=8, runs=12, duration=900.0, name="t")
+    other = generate_scenarios(CFG, seed=8, runs=12, duration=DURATION, name="t")
     assert [g.run_id for g in other] != [g.run_id for g in a]
 
 
 def test_draws_have_the_drawn_cpa_and_the_intended_situation() -> None:
-    gens = generate_scenarios(CFG, seed=3, runs=40, duration=900.0)
+    gens = generate_scenarios(CFG, seed=3, runs=40, duration=DURATION)
     seen = set()
     for g in gens:
         sc = g.scenario
@@ -81,13 +84,13 @@ def test_draws_have_the_drawn_cpa_and_the_intended_situation() -> None:
 def test_mix_weights_select_encounter_types() -> None:
     only = CFG.model_copy(update={"mix": CFG.mix.model_copy(update={
         "head_on": 0.0, "overtaking": 0.0, "overtaken": 0.0, "crossing_stand_on": 0.0})})
-    gens = generate_scenarios(only, seed=1, runs=10, duration=900.0)
+    gens = generate_scenarios(only, seed=1, runs=10, duration=DURATION)
     assert {t.encounter for g in gens for t in g.targets} == {"crossing_give_way"}
 
 
 def test_circle_dcpa_is_a_fraction_of_the_separation() -> None:
     cfg = GeneratorConfig(dcpa_fraction=(0.5, 0.5))
-    g = generate_scenario(cfg, seed=0, index=0, duration=900.0)
+    g = generate_scenario(cfg, seed=0, index=0, duration=DURATION)
     assert g.targets[0].dcpa == pytest.approx(0.5 * DomainSizes().circle_separation)
     assert DomainSizes().circle_separation == 100.0  # Table 7.1: 40 + 40 + 20 m
 
@@ -141,7 +144,7 @@ def test_generated_flags_and_require_avoidable() -> None:
 
 
 def test_written_toml_files_load_back(tmp_path: Path) -> None:
-    gens = generate_scenarios(CFG, seed=5, runs=3, duration=900.0, name="w",
+    gens = generate_scenarios(CFG, seed=5, runs=3, duration=DURATION, name="w",
                               overrides=["controller.observer.enabled=false"])
     files = write_scenarios(gens, tmp_path)
     assert [f.name for f in files] == ["w-00000.toml", "w-00001.toml", "w-00002.toml"]
@@ -170,13 +173,21 @@ def test_shipped_campaigns_are_valid() -> None:
     assert big.campaign.runs == 200
     assert big.generator.min_targets == 1 and big.generator.max_targets == 3
     assert set(big.generator.domains) == {"circle", "ellipse"}
+    # issue 10's acceptance is judged on these runs: every target is drawn before the
+    # planner would engage it (early action possible, rule 8), and each run lasts the
+    # 600 s after its latest drawn CPA that the return to the route is judged over
+    assert big.generator.tcpa[0] > PlannerSettings().action_tcpa
+    assert big.generator.post_cpa >= BACK_ON_ROUTE_S
+    assert big.generator.tcpa[1] + big.generator.post_cpa <= big.campaign.duration
+    for g in big.generate(runs=20):
+        assert min(t.tcpa for t in g.targets) >= big.generator.tcpa[0]
     smoke = load_campaign_spec("smoke_6")
     assert smoke.campaign.runs == 6
     assert len(smoke.generate()) == 6
 
 
 def test_campaign_spec_errors_name_the_field() -> None:
-    base: dict[str, Any] = {"campaign": {"name": "x", "seed": 1, "runs": 2, "duration": 900.0}}
+    base: dict[str, Any] = {"campaign": {"name": "x", "seed": 1, "runs": 2, "duration": 1620.0}}
     cases: list[tuple[dict[str, Any], str]] = [
         ({**base, "generator": {"head_on": {"bering_deg": [0, 1]}}}, "generator.head_on"),
         ({**base, "scoring": {"range_prefered": 1.0}}, "scoring.range_prefered"),
@@ -202,8 +213,8 @@ def test_robustness_section_adds_manoeuvres_mismatch_and_seeded_sensors() -> Non
     robust = RobustnessConfig(sensors=Sensors(gnss_std=2.0, targets=TargetErrors(
         course_std_deg=3.0)))
     cfg = CFG.model_copy(update={"robustness": robust})
-    plain = generate_scenarios(CFG, seed=11, runs=20, duration=900.0, name="t")
-    hard = generate_scenarios(cfg, seed=11, runs=20, duration=900.0, name="t")
+    plain = generate_scenarios(CFG, seed=11, runs=20, duration=DURATION, name="t")
+    hard = generate_scenarios(cfg, seed=11, runs=20, duration=DURATION, name="t")
     kinds = set()
     for p, h in zip(plain, hard, strict=True):
         # the same encounters: the manoeuvres come from a stream of their own

@@ -102,3 +102,64 @@ def test_input_bounds_are_active_in_the_initial_transient_and_respected() -> Non
     lim = SPEC.limits
     assert np.isclose(taus[:, 0].max(), lim.tau_u_max, rtol=1e-6)  # full ahead to catch up
     assert np.isclose(np.abs(taus[:, 1]).max(), lim.tau_r_max, rtol=1e-6)  # hard turn
+
+
+class CountingBackend:
+    """Wraps a backend and counts the solver calls of each controller step."""
+
+    name = "counting"
+
+    def __init__(self, inner) -> None:
+        self.inner = inner
+        self.description = inner.description
+        self.symbolic = inner.symbolic
+        self.calls = 0
+
+    def solve(self, x0, params) -> SolveResult:
+        self.calls += 1
+        return self.inner.solve(x0, params)
+
+    def solve_again(self, x0, params) -> SolveResult:
+        self.calls += 1
+        return self.inner.solve_again(x0, params)
+
+    def reset(self) -> None:
+        self.inner.reset()
+
+
+def _position_gap(solution: SolveResult) -> float:
+    """Largest distance (m) between a plan's stage and its predecessor integrated under
+    the plan's input (no disturbance: the controller here has no observer)."""
+    h = DESC.horizon
+    step = VesselModel(SPEC).rk4_step(h.sample_time, h.substeps)
+    ahead = np.array([np.asarray(step(solution.X[k], solution.U[k], np.zeros(10))).ravel()
+                      for k in range(h.steps)])
+    return float(np.max(np.hypot(*(ahead[:, :2] - solution.X[1:, :2]).T)))
+
+
+@pytest.mark.parametrize("gap", [0.0, 5.0])
+def test_extra_iterations_while_the_plan_is_far_from_its_dynamics(gap: float) -> None:
+    """A jump of the reference (a new plan of the planner): one real-time iteration
+    leaves shooting gaps of tens of metres; with ``max_shooting_gap`` the controller
+    iterates on (up to ``max_iterations_per_step``) until the plan is near its dynamics."""
+    counting = CountingBackend(make_backend("acados", DESC))
+    schedule = SolveSchedule(warmup_iterations=10, max_shooting_gap=gap)
+    ctl = NMPCController(DESC, counting, reference(), schedule=schedule)
+    x = np.array([0.0, 0.0, np.pi / 4, 5.0, 0.0, 0.0])
+    plant = FastFunction(VesselModel(SPEC).fine_grid_integrator(0.1, 50))
+    for k in range(4):
+        step = ctl.step(5.0 * k, x)
+        x = plant(x, np.tile(step.tau[:, None], (1, 50)), np.zeros((10, 50)))[:, -1]
+    # the reference turns 90 deg to port and moves 300 m to the side
+    ctl.reference = VirtualVessel(SPEC, [x[0] + 200.0, x[1] - 200.0, -np.pi / 4, 5.0, 0.0, 0.0],
+                                  [120e3, 0.0], duration=600)
+    counting.calls = 0
+    step = ctl.step(20.0, x)
+    assert step.solution.success
+    if gap == 0.0:
+        assert counting.calls == 1
+        assert _position_gap(step.solution) > 5.0  # what the extra iterations are for
+    else:
+        assert counting.calls > 1
+        assert (_position_gap(step.solution) <= gap
+                or counting.calls == schedule.max_iterations_per_step)

@@ -126,7 +126,7 @@ class CampaignSpec(Strict):
                 raise ConfigError("imazu.tcpa", f"tcpa plus post_cpa ({latest:g} s) exceeds "
                                   f"campaign.duration ({self.campaign.duration:g} s)")
         latest = self.generator.tcpa[1] + self.generator.post_cpa
-        if latest > self.campaign.duration:
+        if self.imazu is None and latest > self.campaign.duration:  # Imazu: its own tcpa
             raise ConfigError("generator.tcpa", f"the latest TCPA plus post_cpa ({latest:g} s) "
                               f"exceeds campaign.duration ({self.campaign.duration:g} s)")
         if self.variants and self.imazu is not None:

@@ -196,7 +196,10 @@ class GeneratorConfig(Strict):
     ``tcpa``: time to CPA of each target (s); ``dcpa_fraction``: DCPA as a fraction of
     the distance at which the two domains touch along the CPA direction (so every
     draw is a conflict without action when the fraction is below 1); ``post_cpa``:
-    time the run goes on after the last CPA (s, checked against the duration);
+    time the run goes on after the last CPA (s, checked against the duration); the
+    defaults (600-720 s, 900 s) leave room for action at the planner's action TCPA
+    (540 s) and 600 s after the CPA to judge the return to the route (rule 8(d)),
+    plus 300 s by which a give-way alteration can delay the CPA;
     ``min_closing_speed``: draws whose relative speed is below this are drawn again
     (m/s; avoids targets that creep up over hours); ``horizon``: the NMPC horizon of
     every generated scenario; ``waters``: the chart area the runs take place in
@@ -214,9 +217,9 @@ class GeneratorConfig(Strict):
     domains: Annotated[list[DomainType], Field(min_length=1)] = ["circle"]
     domain: DomainSizes = DomainSizes()
     mix: EncounterMix = EncounterMix()
-    tcpa: tuple[Positive, Positive] = (240.0, 600.0)
+    tcpa: tuple[Positive, Positive] = (600.0, 720.0)
     dcpa_fraction: tuple[NonNegative, NonNegative] = (0.0, 0.5)
-    post_cpa: NonNegative = 150.0
+    post_cpa: NonNegative = 900.0
     min_closing_speed: NonNegative = 1.5
     require_avoidable: bool = False
     max_attempts: Annotated[int, Field(ge=1, le=100000)] = 500

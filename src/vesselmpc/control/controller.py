@@ -25,6 +25,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Annotated, Protocol
 
+import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pydantic import Field
@@ -33,6 +34,7 @@ from vesselmpc.colav.track import TargetTrack
 from vesselmpc.control.backends import SolverBackend
 from vesselmpc.control.backends.base import result_shape_problem, shifted
 from vesselmpc.control.ocp import OcpDescription
+from vesselmpc.control.problem import SymbolicOcp
 from vesselmpc.control.result import SolveResult
 from vesselmpc.control.safety import MeasurementLimits, SafeAction
 from vesselmpc.conventions import N_STATES, StateIndex
@@ -76,7 +78,16 @@ class SolveSchedule(Strict):
         max_iterations_per_step: extra solver calls are made, up to this many in all,
             while the plan still violates a hard constraint: the real-time iteration
             gets a few more SQP steps exactly when an encounter is tight, and none
-            otherwise.
+            otherwise; or while the plan is far from its own dynamics (see
+            ``max_shooting_gap``).
+        max_shooting_gap: m; extra solver calls (up to ``max_iterations_per_step``)
+            while some stage of the plan is further than this from where the model
+            takes the previous stage under the plan's input (the multiple-shooting
+            gap, in position). One Gauss-Newton step per sample is exact only near
+            the previous plan: after a jump of the reference (the planner's new
+            decision) the iterate had gaps of 20-75 m and its first input drove the
+            ship out of its envelope (8.4 m/s against 6.5 m/s, random_200 run 34).
+            0: off (the source's pure real-time iteration).
         rescue_budget_ms: wall time the rescue solver may take in one step, ms: it
             runs in chunks (the rescue backend's own iteration limit) and stops after
             the chunk that crosses the budget, or earlier once its plan keeps the
@@ -96,6 +107,7 @@ class SolveSchedule(Strict):
     rescue_budget_ms: Annotated[float, Field(gt=0.0, le=10_000.0)] = 250.0
     rescue_max_iterations: Annotated[int, Field(ge=1, le=500)] = 30
     rescue_chunk_iterations: Annotated[int, Field(ge=0, le=30)] = 0
+    max_shooting_gap: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 5.0
 
 
 @dataclass
@@ -185,6 +197,7 @@ class NMPCController:
             raise ConfigError("planner", "the OCP has no collision constraints to fill")
         self.planner = planner
         self.layout = description.layout
+        self._dynamics: ca.Function | None = None  # the OCP's step, mapped over the horizon
         h = description.horizon
         self._offsets = np.arange(h.steps + 1) * h.sample_time
         self._scale = description.scaling.vector
@@ -314,7 +327,9 @@ class NMPCController:
         planned = plan.warmup_iterations if not self._started else plan.iterations_per_step
         while solution.success and calls < max(planned, plan.max_iterations_per_step):
             # beyond the planned calls, iterate only while the plan violates a domain
-            if calls >= planned and solution.constraint_slack <= self.slack_tolerance:
+            # or is far from its own dynamics (a poor linearisation)
+            if (calls >= planned and solution.constraint_slack <= self.slack_tolerance
+                    and not self._gapped(solution, params)):
                 break
             again = self._call(self.backend.solve_again, state, params)
             if not again.success:
@@ -363,6 +378,32 @@ class NMPCController:
                            rescued=rescued, last_resort=last_resort, boxed_in=boxed_in,
                            qp_failures=self.qp_failures - qp_before,
                            rescue_timeout=self.rescue_timeouts > timeouts)
+
+    def _gapped(self, solution: SolveResult, params: FloatArray) -> bool:
+        """True when the plan's largest multiple-shooting gap in position exceeds
+        ``schedule.max_shooting_gap`` (m; never with the gap check off)."""
+        limit = self.schedule.max_shooting_gap
+        if limit <= 0.0 or not solution.finite:
+            return False
+        if self._dynamics is None:
+            symbolic = getattr(self.backend, "symbolic", None)
+            if not isinstance(symbolic, SymbolicOcp):
+                symbolic = SymbolicOcp(self.description)
+            self._dynamics = symbolic.function("dynamics").map(
+                self.description.horizon.steps)
+        d = self.description
+        X = np.asarray(solution.X, dtype=float)
+        U = np.asarray(solution.U, dtype=float) / self._scale
+        if X.shape[1] != d.n_states:
+            return False
+        if d.input_rates:  # each stage's solver state carries its predecessor's input
+            previous = np.vstack([params[:1, self.layout.U_PREV], U[:-1]])
+            X_solver = np.hstack([X[:-1], previous])
+        else:
+            X_solver = X[:-1]
+        ahead = np.asarray(self._dynamics(X_solver.T, U.T, params[:-1].T), dtype=float)
+        gap = np.hypot(ahead[_X] - X[1:, _X], ahead[_Y] - X[1:, _Y])
+        return bool(np.max(gap) > limit)
 
     def _failed(self, message: str) -> SolveResult:
         """A failed result of the problem's shapes (NaN plan), for logging."""
