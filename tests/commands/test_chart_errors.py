@@ -23,6 +23,7 @@ duration = 600.0
 
 [generator]
 tcpa = [200.0, 400.0]
+post_cpa = 150.0
 
 [generator.waters]
 lanes = [{ north = 500.0, east = 900.0, heading_deg = 0.0 },
