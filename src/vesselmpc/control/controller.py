@@ -87,7 +87,10 @@ class SolveSchedule(Strict):
             the previous plan: after a jump of the reference (the planner's new
             decision) the iterate had gaps of 20-75 m and its first input drove the
             ship out of its envelope (8.4 m/s against 6.5 m/s, random_200 run 34).
-            0: off (the source's pure real-time iteration).
+            0: off (the default, the source's pure real-time iteration; campaigns/
+            random_200.toml sets 5 m). Not the default yet: in the hard turn of
+            tests/control/test_envelope.py (no rescue solver) the gaps stay at 50-90 m
+            through the extra iterations and one step's QP then fails.
         rescue_budget_ms: wall time the rescue solver may take in one step, ms: it
             runs in chunks (the rescue backend's own iteration limit) and stops after
             the chunk that crosses the budget, or earlier once its plan keeps the
@@ -107,7 +110,7 @@ class SolveSchedule(Strict):
     rescue_budget_ms: Annotated[float, Field(gt=0.0, le=10_000.0)] = 250.0
     rescue_max_iterations: Annotated[int, Field(ge=1, le=500)] = 30
     rescue_chunk_iterations: Annotated[int, Field(ge=0, le=30)] = 0
-    max_shooting_gap: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 5.0
+    max_shooting_gap: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
 
 
 @dataclass
