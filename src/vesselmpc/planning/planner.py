@@ -27,14 +27,23 @@ from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.contact import DomainSet
 from vesselmpc.planning.decision import Decision, PlannedTrajectory
-from vesselmpc.planning.prediction import OwnStart, Prediction, select, simulate
+from vesselmpc.planning.prediction import (
+    OwnStart,
+    Prediction,
+    floor_released,
+    select,
+    simulate,
+)
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.planning.target_motion import TargetMotion
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 _STARBOARD_SIDE = math.radians(120.0)  # rad: bearings 0..this are "on the starboard side"
+# rad: own course within this of the route's course is on it (for the labels' reference)
+_ON_COURSE = math.radians(5.0)
 
 
 @dataclass(frozen=True)
@@ -52,6 +61,9 @@ class _Label:
     situation: Situation = Situation.SAFE
     stand_on_free: bool = False
     floor: float = math.nan  # rule 17(c): own heading when labelled stand-on, rad
+    # rule 13(d): re-engaged after an overtaking label, which it keeps; own ship has
+    # already made its readily apparent alteration for it
+    repeat: bool = False
     history: list[tuple[float, str]] = field(default_factory=list)
 
 
@@ -165,12 +177,12 @@ class ScenarioPlanner:
             pred, _ = self._simulate(start, hold, tpos, rows, release)
             geo = costs.geometry(pred, tpos, theading, self.domains.contact,
                                  4.0 * s.action_range)
-        engaged = [i for i, lab in enumerate(self._labels) if lab.situation is not Situation.SAFE]
+        engaged = self._engaged()
         situations = {tg.id: lab.situation.value for tg, lab in zip(self.targets, self._labels,
                                                                     strict=True)}
+        land = self._land(pred, start, hold, tpos, rows, release)
         if not engaged:
             choice, reason, total = self.nominal_index, self._idle_reason(), 0.0
-            land = costs.land_penalty(pred, self.hazards, s)
             if land[self.nominal_index] > 0.0 and np.any(land == 0.0):
                 # the way back to the route runs onto the chart's hazards: the
                 # cheapest behaviour that keeps off them until the route is clear
@@ -181,7 +193,7 @@ class ScenarioPlanner:
                           f"{math.degrees(self.offsets[choice]):+.0f} deg, speed "
                           f"x{self.factors[choice]:.2f} (the route's way back is blocked)")
         else:
-            choice, reason, total = self._choose(t, geo, pred, engaged, rows, start)
+            choice, reason, total = self._choose(t, geo, pred, engaged, rows, start, land)
         if choice != self._current:
             self._since = t
         self._current = choice
@@ -213,24 +225,98 @@ class ScenarioPlanner:
             course += 2.0 * math.pi * round((self._last_course - course) / (2.0 * math.pi))
         return OwnStart(float(x[0]), float(x[1]), course, math.hypot(u, v))
 
+    def _engaged(self) -> list[int]:
+        return [i for i, lab in enumerate(self._labels) if lab.situation is not Situation.SAFE]
+
+    def _floor_release(self, engaged: list[int]) -> FloatArray:
+        """``(len(engaged),)`` m: a rule-17(c) floor stops binding once its target is
+        past and clear at least this far (the release range, and twice the margin
+        beyond the contact distance)."""
+        s = self.settings
+        return np.maximum(s.release_range,
+                          self.domains.mean_contact()[engaged] + 2.0 * s.pass_margin)
+
+    def _floors(self, start: OwnStart, rows: FloatArray, engaged: list[int]) -> FloatArray:
+        """Rule 17(c): the course floors of the engaged targets (NaN: none), rad: those
+        of the stand-on targets neither clearly on own starboard side now (bow to beam:
+        a target near dead astern changes sides when own ship turns to port) nor past
+        and clear (:func:`~vesselmpc.planning.prediction.floor_released`: far enough,
+        the range opening on own course and with the route resumed; a faster ship
+        that has overtaken stays labelled until 1500 m ahead, and its floor must not
+        hold own ship on a parallel track into whatever lies ahead)."""
+        heading = math.atan2(math.sin(start.course), math.cos(start.course))
+        floors = np.array([math.nan if 0.0 <= wrap_angle(math.atan2(
+            rows[i, 1] - start.east, rows[i, 0] - start.north) - heading) <= _STARBOARD_SIDE
+            else self._labels[i].floor for i in engaged], dtype=float)
+        if not np.isfinite(floors).any():
+            return floors
+        return np.where(self._released(start, rows, engaged), math.nan, floors)
+
+    def _released(self, start: OwnStart, rows: FloatArray, engaged: list[int]) -> BoolArray:
+        """``(len(engaged),)``: the targets past and clear now
+        (:func:`~vesselmpc.planning.prediction.floor_released`)."""
+        if not engaged:
+            return np.zeros(0, dtype=bool)
+        s = self.settings
+        here = np.array([[start.north, start.east]])
+        back = float(self.route.los_course(here, s.lookahead, s.max_intercept)[0])
+        own = start.speed * np.array([math.cos(start.course), math.sin(start.course)])
+        rel = rows[engaged, 0:2] - here
+        return floor_released(rel[None, :, 0], rel[None, :, 1], rows[engaged, 2],
+                              rows[engaged, 3], own[:1], own[1:],
+                              np.array([self.route_speed * math.cos(back)]),
+                              np.array([self.route_speed * math.sin(back)]),
+                              self._floor_release(engaged))[0]
+
+    def _land(self, pred: Prediction, start: OwnStart, hold: float, tpos: FloatArray,
+              rows: FloatArray, release: FloatArray) -> FloatArray:
+        """``(B,)`` the chart's penalty (:func:`~vesselmpc.planning.cost.land_penalty`)
+        of every behaviour on the path it will take.
+
+        The behaviours' prediction holds the rule-17(c) floors over the whole horizon
+        (the NMPC is not handed a return to port before the label is released). The
+        ship returns to its route once the label is released, so a behaviour whose
+        floor-held path meets the chart is checked again on its path with each floor
+        lifted at its target's predicted release (``simulate(floor_release=...)``):
+        otherwise every starboard alteration for a stand-on target ran straight on
+        into whatever land lay ahead and counted as blocked.
+        """
+        s = self.settings
+        land = costs.land_penalty(pred, self.hazards, s)
+        hit = np.flatnonzero(land > 0.0)
+        engaged = self._engaged()
+        if hit.size == 0 or not engaged:
+            return land
+        floors = self._floors(start, rows, engaged)
+        if not np.isfinite(floors).any():
+            return land
+        again = simulate(self.route, s, start, self.route_speed, self.offsets[hit],
+                         self.factors[hit], self._nominal[hit], hold, tpos[engaged],
+                         rows[engaged, 2:4], release[engaged], floors=floors,
+                         pass_astern=self._pass_astern(engaged),
+                         floor_release=self._floor_release(engaged))
+        land[hit] = costs.land_penalty(again, self.hazards, s)
+        return land
+
+    def _pass_astern(self, engaged: list[int]) -> BoolArray:
+        """``(K,)`` the engaged targets that also count as clear when the straight
+        return passes astern of them (the stand-on ones, :func:`simulate`)."""
+        return np.array([self._labels[i].situation.stand_on for i in engaged], dtype=bool)
+
     def _simulate(self, start: OwnStart, hold: float, tpos: FloatArray, rows: FloatArray,
                   release: FloatArray,
                   resumed: bool = False) -> tuple[Prediction, Prediction | None]:
         """The behaviours' prediction and, with ``resumed`` and a binding rule-17(c)
         floor, the route resumed now without the floors (else None)."""
-        engaged = [i for i, lab in enumerate(self._labels) if lab.situation is not Situation.SAFE]
-        # rule 17(c): the floors of the stand-on targets not clearly on own starboard
-        # side now (bow to beam: a target near dead astern changes sides when own
-        # ship turns to port)
-        heading = math.atan2(math.sin(start.course), math.cos(start.course))
-        floors = np.array([math.nan if 0.0 <= wrap_angle(math.atan2(
-            rows[i, 1] - start.east, rows[i, 0] - start.north) - heading) <= _STARBOARD_SIDE
-            else self._labels[i].floor for i in engaged], dtype=float)
+        engaged = self._engaged()
+        floors = self._floors(start, rows, engaged)
+        astern = self._pass_astern(engaged)
         n_b = self.offsets.size
         if not (resumed and np.isfinite(floors).any()):
             return simulate(self.route, self.settings, start, self.route_speed, self.offsets,
                             self.factors, self._nominal, hold, tpos[engaged],
-                            rows[engaged, 2:4], release[engaged], floors=floors), None
+                            rows[engaged, 2:4], release[engaged], floors=floors,
+                            pass_astern=astern), None
         # one more behaviour: the nominal one, exempt from the floors
         n = self.nominal_index
         both = simulate(self.route, self.settings, start, self.route_speed,
@@ -238,7 +324,7 @@ class ScenarioPlanner:
                         np.append(self.factors, self.factors[n]),
                         np.append(self._nominal, True), hold, tpos[engaged],
                         rows[engaged, 2:4], release[engaged], floors=floors,
-                        floor_exempt=np.arange(n_b + 1) == n_b)
+                        floor_exempt=np.arange(n_b + 1) == n_b, pass_astern=astern)
         return select(both, slice(0, n_b)), select(both, slice(n_b, n_b + 1))
 
     def _update_labels(self, t: float, own_state: FloatArray, start: OwnStart,
@@ -246,19 +332,25 @@ class ScenarioPlanner:
                        route_course: float, resumed: costs.Geometry) -> bool:
         """Engage, hold and release the situation labels; True when the set changed.
 
-        A target engaged while own ship is manoeuvring for another is classified
+        A target engaged while own ship is manoeuvring for another, or turning back
+        to the route after it, is classified
         against the route's course (``route_course``, rad), not the manoeuvre's: the
         situation is that of the ships on their courses (a head-on target seen 30
         degrees to port during a starboard alteration is still head-on, not a crossing
         from port whose rule 17 would forbid the return to the route).
         """
         s = self.settings
-        manoeuvring = self._current != self.nominal_index
+        # manoeuvring, or turning back to the route after a manoeuvre (the nominal
+        # behaviour on a line of sight that still differs from the route's course)
+        manoeuvring = (self._current != self.nominal_index
+                       or abs(wrap_angle(start.course - route_course)) > _ON_COURSE)
         ref_course = route_course if manoeuvring else start.course
         ref_heading = route_course if manoeuvring else float(own_state[2])
         changed = False
         self._fresh_give_way = False
         own_v = start.speed * np.array([math.cos(start.course), math.sin(start.course)])
+        engaged_before = self._engaged()
+        released = self._released(start, rows, engaged_before)
         heading = float(own_state[2])
         for k, lab in enumerate(self._labels):
             rel = rows[k, 0:2] - np.array([start.north, start.east])
@@ -277,12 +369,20 @@ class ScenarioPlanner:
                     course_t = math.atan2(rows[k, 3], rows[k, 2]) if np.hypot(
                         *rows[k, 2:4]) > 1e-6 else float(rows[k, 4])
                     ref_bearing = wrap_angle(math.atan2(rel[1], rel[0]) - ref_heading)
-                    lab.situation = classify_geometry(ref_bearing, alpha,
-                                                      wrap_angle(course_t - ref_course),
-                                                      self.colregs)
+                    situation = classify_geometry(ref_bearing, alpha,
+                                                  wrap_angle(course_t - ref_course),
+                                                  self.colregs)
+                    previous = _last_label(lab.history)
+                    # rule 13(d): a subsequent alteration of the bearing does not make
+                    # the overtaking vessel a crossing vessel until she is finally past
+                    # and clear; a risk again (own ship returning to the route across
+                    # the bow of the vessel she has just overtaken) means she is not
+                    lab.repeat = previous in (Situation.OVERTAKING, Situation.OVERTAKEN)
+                    lab.situation = previous if lab.repeat and previous is not None \
+                        else situation
                     lab.stand_on_free = False
                     lab.floor = heading if lab.situation.stand_on else math.nan
-                    self._fresh_give_way |= lab.situation.give_way
+                    self._fresh_give_way |= lab.situation.give_way and not lab.repeat
                     lab.history.append((t, lab.situation.value))
                     changed = True
                 elif not lab.history:
@@ -310,7 +410,15 @@ class ScenarioPlanner:
                             and rng >= s.release_range
                             and float(resumed.min_distance[0, k]) >= wide
                             and _wide_pass(rel, rows[k, 2:4], own_v, s.horizon, wide))
-            if (opening and rng >= s.release_range and behind and not again) or clear_anyway:
+            # a stand-on target whose rule-17(c) floor has lifted (past and clear: far,
+            # the range opening on own course and with the route resumed) and which
+            # resuming the route would not bring inside the preferred distance: its
+            # label ends with the floor (a faster ship that has overtaken is past and
+            # clear ahead long before the 1500 m of a target not abaft the beam)
+            floor_clear = (lab.situation.stand_on and not again and k in engaged_before
+                           and bool(released[engaged_before.index(k)]))
+            if (opening and rng >= s.release_range and behind and not again) \
+                    or clear_anyway or floor_clear:
                 lab.situation = Situation.SAFE
                 lab.stand_on_free = False
                 lab.floor = math.nan
@@ -319,7 +427,8 @@ class ScenarioPlanner:
         return changed
 
     def _choose(self, t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
-                rows: FloatArray, start: OwnStart) -> tuple[int, str, float]:
+                rows: FloatArray, start: OwnStart,
+                land: FloatArray) -> tuple[int, str, float]:
         s = self.settings
         labels = [lab.situation for lab in self._labels]
         port_side = []
@@ -328,7 +437,6 @@ class ScenarioPlanner:
             port_side.append(wrap_angle(math.atan2(rel[1], rel[0]) - start.course) < 0.0)
         trusted = np.array([lab.situation.stand_on and not lab.stand_on_free
                             for lab in self._labels], dtype=bool)
-        land = costs.land_penalty(pred, self.hazards, s)
         risk = costs.risk(geo, pred.t, s, trusted, self._nominal) + land
         rules = costs.colregs_penalty(geo, labels, [lab.stand_on_free for lab in self._labels],
                                       port_side, self.offsets, self._nominal, s)
@@ -338,7 +446,7 @@ class ScenarioPlanner:
         total = risk + rules + dev + trans
         magnitude = np.abs(self.offsets)
         give_way = any(labels[k] in (Situation.CROSSING_GIVE_WAY, Situation.OVERTAKING)
-                       for k in engaged)
+                       and not self._labels[k].repeat for k in engaged)
         head_on = any(labels[k] is Situation.HEAD_ON for k in engaged)
         minimum = max(s.min_give_way_offset if give_way else 0.0,
                       s.min_head_on_offset if head_on else 0.0)
@@ -407,6 +515,14 @@ class ScenarioPlanner:
             return "past and clear: resume the route (rule 8(d))"
         return (f"follow the route: no target inside the preferred passing distance within "
                 f"{s.action_tcpa:.0f} s and {s.action_range:.0f} m")
+
+
+def _last_label(history: list[tuple[float, str]]) -> Situation | None:
+    """The last label other than safe in a label history (None: never engaged)."""
+    for _, value in reversed(history):
+        if value != Situation.SAFE.value:
+            return Situation(value)
+    return None
 
 
 def _row(geo: costs.Geometry, index: int) -> costs.Geometry:
