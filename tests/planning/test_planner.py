@@ -364,3 +364,38 @@ def test_the_rule_17c_floor_binds_a_crossing_stand_on_label_only() -> None:
     overtaken.plan(0.0, OWN, np.array([row(0.0, 1.8 * U, 300.0, -5.0)]))
     assert overtaken._labels[0].situation is Situation.OVERTAKEN
     assert math.isnan(overtaken._labels[0].floor)
+
+
+def test_targets_in_one_conflict_are_engaged_and_decided_together() -> None:
+    """Rule 8 and issue 10 ("one decision, not per target"): a crossing give-way
+    target whose pass is 620 s away is not engaged alone (action_tcpa 580 s), but it
+    is engaged with a head-on target that is (group_tcpa 720 s), so the first
+    alteration is chosen for both: to starboard, and readily apparent."""
+    crossing = row(270.0, U, 620.0)
+    alone = planner(1).plan(0.0, OWN, np.array([crossing]))
+    assert alone.situations["T1"] == "safe" and not alone.manoeuvring
+    both = planner(2).plan(0.0, OWN, np.array([row(180.0, U, 400.0), crossing]))
+    assert both.situations == {"T1": "head_on", "T2": "crossing_give_way"}
+    assert both.manoeuvring and both.course_offset >= math.radians(30.0) - 1e-9
+    # group_tcpa no longer than action_tcpa: per target, as they come
+    single = planner(2, group_tcpa=580.0).plan(0.0, OWN, np.array([row(180.0, U, 400.0),
+                                                                  crossing]))
+    assert single.situations == {"T1": "head_on", "T2": "safe"}
+
+
+def test_a_give_way_target_engaged_during_a_port_alteration_is_decided_again() -> None:
+    """A port alteration made for an overtaken vessel ahead (rule 13 lets the overtaking
+    ship pass either side) is not held when a crossing give-way target becomes a risk:
+    the decision is made again, to starboard (rule 15)."""
+    p = planner(2, group_tcpa=580.0)
+    p._current = int(np.flatnonzero((p.offsets == -math.radians(30.0))
+                                    & (p.factors == 1.0))[0])
+    p._since = 0.0
+    p._labels[0].situation = Situation.OVERTAKING
+    p._labels[0].history = [(0.0, "overtaking")]
+    ahead = row(0.0, 0.4 * U, 400.0, 50.0)
+    turned = OWN.copy()
+    turned[2] = -math.radians(30.0)
+    d = p.plan(10.0, turned, np.array([ahead, row(270.0, U, 450.0)]))
+    assert d.situations["T2"] == "crossing_give_way"
+    assert d.course_offset > 0.0 and "[held]" not in d.reason

@@ -342,6 +342,19 @@ class ScenarioPlanner:
                         pass_astern=astern)
         return select(both, slice(0, n_b)), select(both, slice(n_b, n_b + 1))
 
+    def _at_risk(self, k: int, rows: FloatArray, here: FloatArray, own_v: FloatArray,
+                 nominal: costs.Geometry, t_rel: FloatArray, tcpa_limit: float) -> bool:
+        """Target ``k`` is a risk of collision to act on: its pass on the nominal
+        behaviour comes inside the preferred distance within ``tcpa_limit`` s, it is
+        within the action range and the range is closing."""
+        s = self.settings
+        rel = rows[k, 0:2] - here
+        i_cpa = int(nominal.cpa_index[0, k])
+        contact = float(nominal.contact[0, k, i_cpa])
+        return bool(float(nominal.min_distance[0, k]) < contact + s.pass_margin
+                    and t_rel[i_cpa] <= tcpa_limit and float(np.hypot(*rel)) <= s.action_range
+                    and float(rel @ (rows[k, 2:4] - own_v)) <= 0.0)
+
     def _update_labels(self, t: float, own_state: FloatArray, start: OwnStart,
                        rows: FloatArray, nominal: costs.Geometry, t_rel: FloatArray,
                        route_course: float, resumed: costs.Geometry) -> bool:
@@ -367,17 +380,24 @@ class ScenarioPlanner:
         engaged_before = self._engaged()
         released = self._released(start, rows, engaged_before)
         heading = float(own_state[2])
+        here = np.array([start.north, start.east])
+        # one decision for every target in the conflict (rule 8, issue 10): while a
+        # target is engaged, or becomes engaged now, the others whose pass comes
+        # inside the preferred distance within group_tcpa are engaged with it, so
+        # the manoeuvre made now is chosen for them too
+        grouped = bool(engaged_before) or any(
+            self._at_risk(k, rows, here, own_v, nominal, t_rel, s.action_tcpa)
+            for k, lab in enumerate(self._labels) if lab.situation is Situation.SAFE)
+        limit = max(s.action_tcpa, s.group_tcpa) if grouped else s.action_tcpa
         for k, lab in enumerate(self._labels):
-            rel = rows[k, 0:2] - np.array([start.north, start.east])
+            rel = rows[k, 0:2] - here
             rng = float(np.hypot(*rel))
             rel_v = rows[k, 2:4] - own_v
             opening = float(rel @ rel_v) > 0.0
             bearing = wrap_angle(math.atan2(rel[1], rel[0]) - heading)
             i_cpa = int(nominal.cpa_index[0, k])
             contact = float(nominal.contact[0, k, i_cpa])
-            at_risk = (float(nominal.min_distance[0, k]) < contact + s.pass_margin
-                       and t_rel[i_cpa] <= s.action_tcpa and rng <= s.action_range
-                       and not opening)
+            at_risk = self._at_risk(k, rows, here, own_v, nominal, t_rel, limit)
             if lab.situation is Situation.SAFE:
                 if at_risk:
                     alpha = wrap_angle(math.atan2(rel[1], rel[0]) + math.pi - float(rows[k, 4]))
@@ -469,7 +489,12 @@ class ScenarioPlanner:
         minimum = max(s.min_give_way_offset if give_way else 0.0,
                       s.min_head_on_offset if head_on else 0.0)
         current = self._current
-        fresh = self._fresh_give_way and abs(self.offsets[current]) < minimum - 1e-9
+        # a give-way or head-on target engaged now while own ship holds a port
+        # alteration (made for another target, rule 13 lets an overtaking ship pass
+        # either side): the decision is made again, to starboard (rules 14, 15)
+        wrong_side = self._fresh_give_way and self.offsets[current] < 0.0
+        fresh = self._fresh_give_way and (abs(self.offsets[current]) < minimum - 1e-9
+                                          or wrong_side)
         if current == self.nominal_index or fresh:
             # the first alteration is readily apparent, also for a give-way or head-on
             # target engaged while own ship makes a smaller alteration for another
@@ -507,7 +532,7 @@ class ScenarioPlanner:
                 total = np.where(faster & ~clear, np.inf, total)
         best = int(np.argmin(total))
         held = (self._current != self.nominal_index and t - self._since < s.hold_time
-                and np.isfinite(total[self._current])
+                and not wrong_side and np.isfinite(total[self._current])
                 and risk[self._current] < s.weights.collision)
         if held:
             best = self._current

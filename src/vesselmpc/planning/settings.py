@@ -83,6 +83,10 @@ class PlannerSettings:
             entry, TCPA 600 s, so that action begins as soon as a risk of collision
             exists by the scoring's own test, rule 16 "early").
         action_range: ... and it is within this range, m.
+        group_tcpa: while a target is engaged (or becomes engaged), every other
+            target whose pass comes inside the preferred distance within this time
+            (and within ``action_range``) is engaged with it: one decision for the
+            whole conflict, not one per target as each crosses ``action_tcpa``, s.
         pass_margin: preferred passing distance = domain contact distance plus this, m.
         min_give_way_offset: smallest first course offset while a crossing give-way or
             an overtaken target is engaged (readily apparent, rules 8(b), 16), rad.
@@ -113,6 +117,7 @@ class PlannerSettings:
     speed_factors: tuple[float, ...] = (1.0, 0.5, 0.0)
     action_tcpa: float = 580.0
     action_range: float = 4500.0
+    group_tcpa: float = 720.0
     pass_margin: float = 150.0
     min_give_way_offset: float = math.radians(30.0)
     min_head_on_offset: float = math.radians(20.0)
@@ -130,7 +135,8 @@ class PlannerSettings:
     target_motion: TargetMotionSettings = field(default_factory=TargetMotionSettings)
 
     def __post_init__(self) -> None:
-        positive = ("horizon", "time_step", "action_tcpa", "action_range", "turn_rate",
+        positive = ("horizon", "time_step", "action_tcpa", "action_range", "group_tcpa",
+                    "turn_rate",
                     "course_time_constant", "speed_time_constant", "acceleration",
                     "lookahead", "max_intercept")
         for name in positive:

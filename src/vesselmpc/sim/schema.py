@@ -407,7 +407,8 @@ class PlannerConfig(Strict):
     A scenario-based planner (docs/planning.md): behaviours ``course_offsets_deg`` x
     ``speed_factors`` simulated over ``horizon`` s against all targets; a target is
     acted on once its pass on the route comes inside the domain contact distance plus
-    ``pass_margin`` (m) within ``action_tcpa`` s and ``action_range`` m. Course
+    ``pass_margin`` (m) within ``action_tcpa`` s and ``action_range`` m; while one is,
+    every target whose pass does so within ``group_tcpa`` s is engaged with it. Course
     alterations are at least ``min_give_way_offset_deg`` (crossing give-way, overtaking) and
     ``min_head_on_offset_deg`` (head-on); a stand-on ship acts only when the pass is
     ``stand_on_action_tcpa`` s away and the target within ``stand_on_action_range`` m
@@ -429,6 +430,7 @@ class PlannerConfig(Strict):
                              Field(min_length=1, max_length=5)] = [1.0, 0.5, 0.0]
     action_tcpa: Positive = 580.0
     action_range: Positive = 4500.0
+    group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
     min_give_way_offset_deg: Annotated[float, Field(ge=0.0, le=90.0)] = 30.0
     min_head_on_offset_deg: Annotated[float, Field(ge=0.0, le=90.0)] = 20.0
