@@ -87,8 +87,9 @@ class SolveSchedule(Strict):
             the previous plan: after a jump of the reference (the planner's new
             decision) the iterate had gaps of 20-75 m and its first input drove the
             ship out of its envelope (8.4 m/s against 6.5 m/s, random_200 run 34).
-            0: off (the default, the source's pure real-time iteration; campaigns/
-            random_200.toml sets 5 m). Not the default yet: in the hard turn of
+            0: off (the default, the source's pure real-time iteration; 5 m fixed
+            random_200 runs 34, 63, 76 and 88 but made run 27 worse,
+            docs/campaigns.md). Not the default yet: in the hard turn of
             tests/control/test_envelope.py (no rescue solver) the gaps stay at 50-90 m
             through the extra iterations and one step's QP then fails.
         rescue_budget_ms: wall time the rescue solver may take in one step, ms: it
