@@ -15,6 +15,11 @@ from vesselmpc.errors import ConfigError
 from vesselmpc.models import get_vessel
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.slots import CollisionAvoidance
+from vesselmpc.planning.target_motion import (
+    TargetMotion,
+    TargetMotionSettings,
+    predict_manoeuvre,
+)
 
 NOMINAL = RobustMargin(enabled=False)
 
@@ -145,3 +150,89 @@ def test_robust_planner_inflates_each_stage_by_the_time_since_the_report() -> No
 def test_robust_margin_rejects_negative_settings() -> None:
     with pytest.raises(ConfigError, match=r"collision\.robust\.velocity_std"):
         RobustMargin(velocity_std=-0.1)
+
+
+def turning_track(t: float, rate: float, speed: float = 10.0, t_turn: float = 0.0,
+                  domain: Domain | None = None) -> TargetTrack:
+    """A target 400 m south-west of own ship going north at ``speed`` until ``t_turn``
+    (s), then turning at ``rate`` (rad/s, + starboard) for good: its report at ``t``."""
+    north0, east0 = -400.0, -100.0
+    if t <= t_turn:
+        c, n, e = 0.0, north0 + speed * t, east0
+    else:
+        c = rate * (t - t_turn)
+        radius = speed / rate
+        n = north0 + speed * t_turn + radius * math.sin(c)
+        e = east0 + radius * (1.0 - math.cos(c))
+    return TargetTrack("T1", [n, e], [speed * math.cos(c), speed * math.sin(c)], c,
+                       domain=domain or Domain.circle(40.0))
+
+
+def test_slots_follow_a_detected_turn_as_the_planner_predicts_it() -> None:
+    """With the planner's rate-of-turn estimate (planned mode), a target turning to
+    starboard is predicted in the slots on the planner's bounded arc: positions, the
+    chord velocity the OCP moves it along between nodes, and a heading that turns."""
+    settings = TargetMotionSettings()
+    rate = math.radians(1.0)
+    for shape, own in ((DomainShape.CIRCLE, Domain.circle(40.0)),
+                       (DomainShape.ELLIPSE, Domain.ellipse(96.0, 13.5))):
+        desc = OcpDescription(vessel=SPEC, limits=SPEC.limits,
+                              horizon=Horizon(steps=12, sample_time=5.0),
+                              collision=CollisionSettings(domain=shape, max_targets=1))
+        slots = CollisionAvoidance(desc, own, robust=NOMINAL, target_motion=settings)
+        straight = CollisionAvoidance(desc, own, robust=NOMINAL)
+        planner_motion = TargetMotion(1, settings)
+        t = 0.0
+        for k in range(10):  # 10 s straight, then 35 s of the turn reported
+            t = 5.0 * k
+            track = turning_track(t, rate, t_turn=10.0, domain=own)
+            slots.update(t, OWN, [track])
+            straight.update(t, OWN, [track])
+            row = np.array([*track.position, *track.velocity, track.heading])
+            planner_m = planner_motion.observe(t, row[None, :])[0]
+        # the same reports give the NMPC's slots the planner's estimate
+        assert slots.manoeuvres["T1"].turn_rate == pytest.approx(planner_m.turn_rate,
+                                                                 abs=1e-12)
+        assert planner_m.turn_rate > settings.turn_rate_threshold
+        slot = filled(slots, desc, t=t)[:, desc.layout.target(0)]
+        times = np.arange(13) * 5.0
+        expected = predict_manoeuvre(row, planner_m, times, settings)
+        np.testing.assert_allclose(slot[:, [TargetField.NORTH, TargetField.EAST]], expected,
+                                   atol=1e-9)
+        # the OCP's check points (position + fraction of a stage times V) lie on the
+        # chords between the predicted stage positions
+        chord = np.diff(expected, axis=0) / 5.0
+        np.testing.assert_allclose(slot[:-1, [TargetField.V_NORTH, TargetField.V_EAST]],
+                                   chord, atol=1e-9)
+        # the heading turns to starboard with the predicted course, for the bounded
+        # 30 deg (30 s at 1 deg/s), then holds
+        turn = np.diff(slot[:, TargetField.HEADING])
+        assert np.all(turn[:6] > 0.0) and np.all(turn >= -1e-12)
+        assert slot[-1, TargetField.HEADING] - slot[0, TargetField.HEADING] == pytest.approx(
+            settings.turn_angle, rel=1e-9)
+        # 30 s ahead (the turn still predicted) the slot is on the target's true arc,
+        # where the constant-velocity slot is tens of metres off it; at 60 s it lies
+        # well to starboard (east) of the straight line
+        cv = filled(straight, desc, t=t)[:, desc.layout.target(0)]
+        truth = turning_track(t + 30.0, rate, t_turn=10.0).position
+        xy = [TargetField.NORTH, TargetField.EAST]
+        assert np.hypot(*(slot[6, xy] - truth)) < 1.0
+        assert np.hypot(*(cv[6, xy] - truth)) > 40.0
+        assert slot[-1, TargetField.EAST] > cv[-1, TargetField.EAST] + 100.0
+
+
+def test_straight_targets_keep_the_constant_velocity_slots_exactly() -> None:
+    """Below the rate threshold (and with ``target_motion`` None, the source's mode)
+    the slots hold the constant-velocity prediction (7.1), bit for bit."""
+    desc = description()
+    with_motion = CollisionAvoidance(desc, Domain.circle(40.0), 20.0,
+                                     target_motion=TargetMotionSettings())
+    without = CollisionAvoidance(desc, Domain.circle(40.0), 20.0)
+    for k in range(12):
+        t = 5.0 * k
+        track = head_on(north=250.0 - 25.0 * k)
+        with_motion.update(t, OWN, [track])
+        without.update(t, OWN, [track])
+        assert np.array_equal(filled(with_motion, desc, t), filled(without, desc, t))
+    assert with_motion.manoeuvres["T1"].straight
+    assert without.manoeuvres == {}

@@ -41,6 +41,24 @@ def test_nmpc_targets_get_the_scenarios_colregs_settings() -> None:
     assert target.domain == Domain.circle(30.0)
 
 
+def test_planned_mode_slots_share_the_planners_turn_estimate() -> None:
+    """In planned mode the NMPC's slots predict a turning target with the planner's
+    ``[collision.planner.target_motion]`` (same settings, so the same estimate from the
+    same reports); in source mode, and with ``in_slots = false``, constant velocity."""
+    path = scenario_dir() / "headon_circle.toml"
+    planned = load_scenario(path, ["collision.mode=planned",
+                                   "collision.planner.target_motion.turn_duration=45.0"])
+    own = build_collision_avoidance(planned, build_description(planned))
+    assert own is not None and own.target_motion is not None
+    assert own.target_motion == planned.collision.planner.target_motion  # type: ignore[union-attr]
+    assert own.target_motion.turn_duration == 45.0
+    for overrides in (["collision.mode=source"],
+                      ["collision.mode=planned", "collision.planner.target_motion.in_slots=false"]):
+        other = load_scenario(path, overrides)
+        slots = build_collision_avoidance(other, build_description(other))
+        assert slots is not None and slots.target_motion is None
+
+
 def test_domains_follow_the_collision_shape() -> None:
     scenario = load_scenario(scenario_dir() / "headon_ellipse.toml")
     (target,) = build_targets(scenario, backend="ipopt")

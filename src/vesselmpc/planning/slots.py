@@ -1,8 +1,10 @@
 """Collision avoidance inside the NMPC: targets -> stage parameters, every step.
 
 :class:`CollisionAvoidance` keeps one COLREGs tracker per target, predicts every
-target with the constant-velocity model (7.1) over the horizon, and writes the target
-slots of the stage parameters (:class:`~vesselmpc.control.ocp.TargetField`): the
+target with the constant-velocity model (7.1) over the horizon (in planned mode, a
+target whose turn the planner's estimate detects on the planner's bounded arc:
+:mod:`vesselmpc.planning.target_motion`), and writes the target slots of the stage
+parameters (:class:`~vesselmpc.control.ocp.TargetField`): the
 hard domain constraint is ON for every target in every situation (rule 17(b): unlike
 the source, own ship never runs without collision constraints), the COLREGs side
 constraint (7.15) only when own ship has to give way. Nothing is rebuilt: unused
@@ -24,10 +26,17 @@ from vesselmpc.colav.colregs import ColregsConfig, ColregsTracker, Situation
 from vesselmpc.colav.domains import Domain, DomainPair, DomainShape
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.control.ocp import OcpDescription, TargetField
-from vesselmpc.conventions import StateIndex, velocity_ned
+from vesselmpc.conventions import StateIndex, velocity_ned, wrap_angle
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.selection import Candidate, select_slots
+from vesselmpc.planning.target_motion import (
+    Manoeuvre,
+    TargetMotion,
+    TargetMotionSettings,
+    predict_course,
+    predict_manoeuvre,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -76,12 +85,20 @@ class CollisionAvoidance:
         robust: the per-stage inflation of every target's domain by its prediction
             uncertainty (default :class:`~vesselmpc.planning.robust.RobustMargin`;
             ``RobustMargin(enabled=False)``: the nominal domains).
+        target_motion: None (the default): every target at constant velocity (7.1);
+            else the planner's rate-of-turn estimate with these settings
+            (:class:`~vesselmpc.planning.target_motion.TargetMotion`, one per target
+            id, fed the same reports): a target whose turn is detected is predicted
+            in the slots by the same bounded turn as in the planner (positions,
+            velocity and heading per stage), so that both layers expect the same
+            motion.
     """
 
     def __init__(self, description: OcpDescription, own_domain: Domain,
                  safety_distance: float = 0.0, colregs: ColregsConfig | None = None,
                  screening_speed: float = 10.0,
-                 robust: RobustMargin | None = None) -> None:
+                 robust: RobustMargin | None = None,
+                 target_motion: TargetMotionSettings | None = None) -> None:
         settings = description.collision
         if settings is None:
             raise ConfigError("collision", "the OCP has no collision constraints")
@@ -104,6 +121,9 @@ class CollisionAvoidance:
         self._tracks: list[TargetTrack] = []
         self._pairs: list[DomainPair] = []
         self._t = float("nan")
+        self.target_motion = target_motion
+        self._motion: dict[str, TargetMotion] = {}
+        self.manoeuvres: dict[str, Manoeuvre] = {}
 
     # -- per step ------------------------------------------------------------------
     def update(self, t: float, own_state: FloatArray,
@@ -124,6 +144,7 @@ class CollisionAvoidance:
         self._t = t
         self._tracks = list(targets)
         self._pairs = pairs
+        self._observe_motion(t)
         psi = float(own_state[StateIndex.PSI])
         own_v = velocity_ned(psi, float(own_state[StateIndex.U]), float(own_state[StateIndex.V]))
         labels = self.tracker.update(t, own_state[_POSITION], own_v, psi, self._tracks)
@@ -140,6 +161,43 @@ class CollisionAvoidance:
                                     [b for _, b, _ in sides], [c for _, _, c in sides],
                                     slot_of)
         return self.state
+
+    def _observe_motion(self, t: float) -> None:
+        """Feed the reports of ``t`` (s) to every target's rate-of-turn estimate."""
+        if self.target_motion is None:
+            return
+        self.manoeuvres = {}
+        for track in self._tracks:
+            motion = self._motion.get(track.id)
+            if motion is None:
+                motion = self._motion[track.id] = TargetMotion(1, self.target_motion)
+            self.manoeuvres[track.id] = motion.observe(t, [_row(track)])[0]
+
+    def predict(self, track: TargetTrack,
+                dt: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Predicted positions ``(T, 2)`` (m), velocities over ground ``(T, 2)`` (m/s)
+        and headings ``(T,)`` (rad) of a target ``dt`` s after its report (increasing):
+        constant velocity, or the bounded turn of a target whose turn is detected.
+
+        The velocity at stage ``k < T - 1`` is the chord to stage ``k + 1`` (the OCP
+        moves the target along it between nodes); the heading turns with the course.
+        """
+        m = self.manoeuvres.get(track.id)
+        n = dt.shape[0]
+        if m is None or m.straight or self.target_motion is None:
+            return (track.predict(dt), np.tile(track.velocity, (n, 1)),
+                    np.full(n, float(track.heading)))
+        ahead = np.maximum(dt, 0.0)
+        row = _row(track)
+        pos = predict_manoeuvre(row, m, ahead, self.target_motion)
+        course = predict_course(row, m, ahead, self.target_motion)
+        speed = track.speed
+        vel = speed * np.column_stack([np.cos(course), np.sin(course)])
+        if n > 1:
+            step = np.maximum(np.diff(ahead), 1e-9)
+            vel[:-1] = np.diff(pos, axis=0) / step[:, None]
+        heading = wrap_angle(float(track.heading) + course - course[0])
+        return pos, vel, heading
 
     def _stand_on_side(self, track: TargetTrack, pair: DomainPair,
                        own_state: FloatArray) -> int:
@@ -222,12 +280,12 @@ class CollisionAvoidance:
                 continue
             sl = lay.target(target_slot)
             block = params[:, sl]
-            pos = track.predict(dt)
+            pos, vel, heading = self.predict(track, dt)
             block[:, TargetField.NORTH] = pos[:, 0]
             block[:, TargetField.EAST] = pos[:, 1]
-            block[:, TargetField.V_NORTH] = track.velocity[0]
-            block[:, TargetField.V_EAST] = track.velocity[1]
-            block[:, TargetField.HEADING] = track.heading
+            block[:, TargetField.V_NORTH] = vel[:, 0]
+            block[:, TargetField.V_EAST] = vel[:, 1]
+            block[:, TargetField.HEADING] = heading
             block[:, TargetField.HARD] = 1.0
             block[:, TargetField.SIDE] = self.state.side[i]
             block[:, TargetField.TRACK_SIDE] = self.state.track_side[i]
@@ -256,3 +314,8 @@ class CollisionAvoidance:
         """Per target: the ``(time, label)`` changes."""
         return {tid: [(t, s.value) for t, s in tr.history]
                 for tid, tr in self.tracker.trackers.items()}
+
+
+def _row(track: TargetTrack) -> FloatArray:
+    """A report as the planner's row ``[north, east, v_north, v_east, heading]``."""
+    return np.array([*track.position, *track.velocity, track.heading], dtype=float)

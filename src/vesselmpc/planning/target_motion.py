@@ -76,6 +76,9 @@ class TargetMotionSettings(Section, path="collision.planner.target_motion"):
             cut to these fractions (0: straight on from now); the planner scores the
             worst of them and the full bounded turn (empty, the default: the bounded
             turn only; ``[0, 0.5]``: straight on, and the turn ended halfway).
+        in_slots: in planned mode the NMPC's target slots use the same estimate and
+            bounded turn (True, the default; False: constant velocity in the slots,
+            whatever the planner predicts).
 
     Also the scenario section ``[collision.planner.target_motion]``: defaults and
     bounds are these.
@@ -91,6 +94,7 @@ class TargetMotionSettings(Section, path="collision.planner.target_motion"):
     substep: Positive = 1.0
     turn_fractions: Annotated[tuple[Annotated[float, Field(ge=0.0, lt=1.0)], ...],
                               Field(max_length=4)] = ()
+    in_slots: bool = True
 
     @property
     def turn_rate_threshold(self) -> float:
@@ -220,6 +224,22 @@ class TargetMotion:
                                owner=np.asarray(owner, dtype=np.int64))
 
 
+def _turn_time(m: Manoeuvre, s: TargetMotionSettings, fraction: float) -> float:
+    """How long the predicted turn goes on, s (0 for a straight target)."""
+    if m.turn_rate == 0.0:
+        return 0.0
+    return fraction * min(s.turn_duration, s.turn_angle / abs(m.turn_rate))
+
+
+def predict_course(row: FloatArray, m: Manoeuvre, t_rel: FloatArray,
+                   s: TargetMotionSettings, fraction: float = 1.0) -> FloatArray:
+    """Course over ground ``(T,)`` (rad, unwrapped from the reported one) of the
+    prediction of :func:`predict_manoeuvre` at ``t_rel`` s from now."""
+    course0 = math.atan2(row[3], row[2])
+    t = np.asarray(t_rel, dtype=float)
+    return course0 + m.turn_rate * np.minimum(np.maximum(t, 0.0), _turn_time(m, s, fraction))
+
+
 def predict_manoeuvre(row: FloatArray, m: Manoeuvre, t_rel: FloatArray,
                       s: TargetMotionSettings, fraction: float = 1.0) -> FloatArray:
     """Positions ``(T, 2)`` (m) of one target ``[north, east, v_north, v_east, heading]``
@@ -231,10 +251,7 @@ def predict_manoeuvre(row: FloatArray, m: Manoeuvre, t_rel: FloatArray,
     tau = np.linspace(0.0, end, n + 1)
     speed0 = float(math.hypot(row[2], row[3]))
     course0 = math.atan2(row[3], row[2])
-    turn_time = 0.0
-    if m.turn_rate != 0.0:
-        turn_time = fraction * min(s.turn_duration, s.turn_angle / abs(m.turn_rate))
-    course = course0 + m.turn_rate * np.minimum(tau, turn_time)
+    course = course0 + m.turn_rate * np.minimum(tau, _turn_time(m, s, fraction))
     vn, ve = speed0 * np.cos(course), speed0 * np.sin(course)
     step = np.diff(tau)
     north = np.concatenate([[0.0], np.cumsum(0.5 * (vn[1:] + vn[:-1]) * step)])

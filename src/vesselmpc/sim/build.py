@@ -326,11 +326,13 @@ def build_collision_avoidance(scenario: schema.Scenario,
     if description.collision is None or cfg is None or domain is None:
         return None
     colregs = cfg.colregs.build()
+    motion = None
     if cfg.mode == "planned":
         colregs = replace(colregs, enabled=False)
+        motion = cfg.planner.target_motion if cfg.planner.target_motion.in_slots else None
     return CollisionAvoidance(description, domain, safety_distance=cfg.safety_distance,
                               colregs=colregs, robust=cfg.robust,
-                              screening_speed=cfg.screening_speed)
+                              screening_speed=cfg.screening_speed, target_motion=motion)
 
 
 @dataclass
