@@ -1,8 +1,9 @@
 """Robust constraint tightening: target domains inflated by the prediction uncertainty.
 
-A target is predicted with the constant-velocity model (7.1) from a report that has
-errors (position, speed, course) and may stop being true (the target turns or
-changes speed without telling). The position error of the prediction ``t`` seconds
+A target is predicted with the constant-velocity model (7.1) (in planned mode a turn
+the reports show on the planner's bounded arc: :mod:`vesselmpc.planning.slots`) from a
+report that has errors (position, speed, course) and may stop being true (the target
+turns or changes speed without telling). The position error of the prediction ``t`` seconds
 ahead grows, for independent errors, as
 
     sigma(t) = sqrt(sigma_0^2 + (sigma_v t)^2 + (a_m t^2 / 2)^2)
