@@ -53,20 +53,21 @@ class DomainSet:
         return own + 0.5 * (self.axes[:, 0] + self.axes[:, 1]) + self.safety_distance
 
     def contact(self, rel: FloatArray, own_course: FloatArray,
-                target_heading: FloatArray) -> FloatArray:
+                target_heading: FloatArray, distance: FloatArray | None = None) -> FloatArray:
         """Contact distance for relative positions ``rel`` (target minus own).
 
         Args:
             rel: ``(B, K, T, 2)``.
             own_course: ``(B, T)`` own heading (course), rad.
             target_heading: ``(K,)`` rad.
+            distance: ``np.hypot`` of ``rel``, ``(B, K, T)`` m, when the caller has it.
         Returns:
             ``(B, K, T)`` m (for circles broadcastable ``(1, K, 1)``).
         """
         grow = 0.0 if self.margin is None else np.asarray(self.margin)[None, None, :]
         if not self.ellipse:
             return (self.own_radius + self.radii + self.safety_distance)[None, :, None] + grow
-        raw = np.hypot(rel[..., 0], rel[..., 1])
+        raw = np.hypot(rel[..., 0], rel[..., 1]) if distance is None else distance
         dist = np.maximum(raw, 1e-9)
         # coincident centres: any direction will do (along north)
         cn = np.where(raw > 1e-9, rel[..., 0] / dist, 1.0)

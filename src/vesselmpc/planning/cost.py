@@ -27,8 +27,9 @@ BoolArray = NDArray[np.bool_]
 
 _RIGHT_ANGLE = 0.5 * np.pi
 
-ContactFunction = Callable[[FloatArray, FloatArray, FloatArray], FloatArray]
-"""``(rel (B,K,T,2), own course (B,T), target heading (K,)) -> contact distance``."""
+ContactFunction = Callable[[FloatArray, FloatArray, FloatArray, FloatArray], FloatArray]
+"""``(rel (B,K,T,2), own course (B,T), target heading (K,), distance (B,K,T)) ->
+contact distance``."""
 
 
 @dataclass(frozen=True)
@@ -63,7 +64,7 @@ def geometry(pred: Prediction, target_position: FloatArray, target_heading: Floa
     """
     rel = target_position[None, :, :, :] - pred.position[:, None, :, :]  # (B, K, T, 2)
     dist = np.hypot(rel[..., 0], rel[..., 1])
-    contact = np.broadcast_to(contact_fn(rel, pred.course, target_heading), dist.shape)
+    contact = np.broadcast_to(contact_fn(rel, pred.course, target_heading, dist), dist.shape)
     idx = np.argmin(dist - contact, axis=2)
     min_d = np.take_along_axis(dist, idx[..., None], axis=2)[..., 0]
     rel_cpa = np.take_along_axis(rel, idx[..., None, None], axis=2)[:, :, 0, :]

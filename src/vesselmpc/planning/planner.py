@@ -11,9 +11,10 @@ ship follows its route. See docs/planning.md for the design and its sources.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -33,6 +34,7 @@ from vesselmpc.planning.prediction import (
     floor_released,
     select,
     simulate,
+    take,
 )
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
@@ -166,17 +168,20 @@ class ScenarioPlanner:
         hold = float(self.route.path_course(np.array([start.north, start.east])))
         release = self.domains.mean_contact() + s.pass_margin
 
-        pred, resumed = self._simulate(start, hold, scen, rows, release, resumed=True)
-        geo = self._geometry(pred, scen, rows)
-        nominal_geo = _row(geo, self.nominal_index)
-        # the route resumed now, with no rule-17(c) floor (for releasing stand-on
-        # labels); the nominal behaviour itself when no floor binds
-        resumed_geo = nominal_geo if resumed is None else self._geometry(resumed, scen, rows)
-        changed = self._update_labels(t, own_state, start, rows, nominal_geo, pred.t, hold,
+        # the geometry of each distinct predicted path, computed once this step
+        geometry = _GeometryMemo(lambda p: self._geometry(p, scen, rows))
+        # the labels need the nominal behaviour only (and the route resumed now, with
+        # no rule-17(c) floor, for releasing stand-on labels; the nominal behaviour
+        # itself when no floor binds): every behaviour is predicted once, after them
+        # (the return-to-route rule depends on the engaged targets)
+        nominal, resumed, every = self._simulate_nominal(start, hold, scen, rows, release)
+        nominal_geo = geometry(nominal)
+        resumed_geo = nominal_geo if resumed is None else geometry(resumed)
+        changed = self._update_labels(t, own_state, start, rows, nominal_geo, nominal.t, hold,
                                       resumed_geo)
-        if changed:  # the return-to-route rule depends on the engaged targets
-            pred, _ = self._simulate(start, hold, scen, rows, release)
-            geo = self._geometry(pred, scen, rows)
+        pred = every if every is not None and not changed else \
+            self._simulate(start, hold, scen, rows, release)
+        geo = geometry(pred)
         engaged = self._engaged()
         situations = {tg.id: lab.situation.value for tg, lab in zip(self.targets, self._labels,
                                                                     strict=True)}
@@ -316,9 +321,9 @@ class ScenarioPlanner:
 
     def _simulate(self, start: OwnStart, hold: float, scen: TargetScenarios,
                   rows: FloatArray, release: FloatArray,
-                  resumed: bool = False) -> tuple[Prediction, Prediction | None]:
-        """The behaviours' prediction and, with ``resumed`` and a binding rule-17(c)
-        floor, the route resumed now without the floors (else None). A behaviour
+                  behaviours: IntArray | None = None, exempt: bool = False) -> Prediction:
+        """The prediction of the ``behaviours`` (indices; None: all), with ``exempt``
+        one more: the nominal behaviour exempt from the rule-17(c) floors. A behaviour
         returns to the route once every hypothesis of every engaged target is past
         and clear."""
         engaged = self._engaged()
@@ -327,20 +332,41 @@ class ScenarioPlanner:
         rel_d = release[scen.owner[hyp]]
         floors = self._floors(start, rows, engaged)
         astern = self._pass_astern(engaged)[idx]
-        n_b = self.offsets.size
-        if not (resumed and np.isfinite(floors).any()):
-            return simulate(self.route, self.settings, start, self.route_speed, self.offsets,
-                            self.factors, self._nominal, hold, tpos, tvel, rel_d,
-                            floors=floors, pass_astern=astern), None
-        # one more behaviour: the nominal one, exempt from the floors
-        n = self.nominal_index
-        both = simulate(self.route, self.settings, start, self.route_speed,
-                        np.append(self.offsets, self.offsets[n]),
-                        np.append(self.factors, self.factors[n]),
-                        np.append(self._nominal, True), hold, tpos, tvel, rel_d,
-                        floors=floors, floor_exempt=np.arange(n_b + 1) == n_b,
+        which = np.arange(self.offsets.size) if behaviours is None else behaviours
+        if exempt:
+            which = np.append(which, self.nominal_index)
+        free = None
+        if exempt:
+            free = np.zeros(which.size, dtype=bool)
+            free[-1] = True
+        return simulate(self.route, self.settings, start, self.route_speed,
+                        self.offsets[which], self.factors[which], self._nominal[which], hold,
+                        tpos, tvel, rel_d, floors=floors, floor_exempt=free,
                         pass_astern=astern)
-        return select(both, slice(0, n_b)), select(both, slice(n_b, n_b + 1))
+
+    def _simulate_nominal(self, start: OwnStart, hold: float, scen: TargetScenarios,
+                          rows: FloatArray, release: FloatArray
+                          ) -> tuple[Prediction, Prediction | None, Prediction | None]:
+        """The nominal behaviour's prediction and, with a binding rule-17(c) floor, the
+        route resumed now without the floors (else None), one row each (the same
+        numbers as those rows of :meth:`_simulate` of every behaviour). On a route of
+        one leg they are predicted alone (each in Python floats, much cheaper than
+        a step of every behaviour, :func:`~vesselmpc.planning.prediction.simulate`);
+        on a route of more legs every behaviour is predicted with them, the third
+        item (else None)."""
+        engaged = self._engaged()
+        n = self.offsets.size
+        alone = self.route.n_legs == 1
+        which = np.array([self.nominal_index]) if alone else None
+        if not np.isfinite(self._floors(start, rows, engaged)).any():
+            pred = self._simulate(start, hold, scen, rows, release, which)
+            if alone:
+                return pred, None, None
+            return _rows(pred, self.nominal_index, 1), None, pred
+        both = self._simulate(start, hold, scen, rows, release, which, exempt=True)
+        m = both.clear_step.size - 1  # the exempt row
+        every = None if alone else select(both, slice(0, n))
+        return _rows(both, 0 if alone else self.nominal_index, 1), _rows(both, m, 1), every
 
     def _at_risk(self, k: int, rows: FloatArray, here: FloatArray, own_v: FloatArray,
                  nominal: costs.Geometry, t_rel: FloatArray, tcpa_limit: float) -> bool:
@@ -560,6 +586,60 @@ class ScenarioPlanner:
                 f"{s.action_tcpa:.0f} s and {s.action_range:.0f} m")
 
 
+class _GeometryMemo:
+    """The geometry (:meth:`ScenarioPlanner._geometry`, given as ``compute``) of
+    predicted paths against one step's target predictions, computed once per distinct
+    path: behaviours whose paths are the same to the last bit (those that return to
+    the route at once, every one without an engaged target) and the paths a second
+    prediction of the step (after a label change) shares with the first take the
+    rows computed before. Each behaviour's geometry depends on its own path only, so
+    the result is the same as computing every row."""
+
+    def __init__(self, compute: Callable[[Prediction], costs.Geometry]) -> None:
+        self._compute = compute
+        self._index: dict[bytes, int] = {}
+        self._parts: list[costs.Geometry] = []
+        self._bank: costs.Geometry | None = None
+
+    def __call__(self, pred: Prediction) -> costs.Geometry:
+        keys = [p.tobytes() + c.tobytes() for p, c in zip(pred.position, pred.course,
+                                                          strict=True)]
+        new: dict[bytes, int] = {}
+        for b, key in enumerate(keys):
+            if key not in self._index and key not in new:
+                new[key] = b
+        if new:
+            part = self._compute(take(pred, np.fromiter(new.values(), dtype=np.intp)))
+            base = len(self._index)
+            for j, key in enumerate(new):
+                self._index[key] = base + j
+            self._parts.append(part)
+            self._bank = None
+        if self._bank is None:
+            self._bank = _concat(self._parts)
+        return _take_rows(self._bank, np.array([self._index[k] for k in keys], dtype=np.intp))
+
+
+def _concat(parts: list[costs.Geometry]) -> costs.Geometry:
+    """Geometries of behaviours one after the other (first axis)."""
+    if len(parts) == 1:
+        return parts[0]
+    fields = [f.name for f in dataclasses.fields(costs.Geometry)]
+    return costs.Geometry(**{f: np.concatenate([np.broadcast_to(
+        getattr(g, f), g.distance.shape if f == "contact" else getattr(g, f).shape)
+        for g in parts], axis=0) for f in fields})
+
+
+def _take_rows(geo: costs.Geometry, index: IntArray) -> costs.Geometry:
+    """The geometry of the behaviours ``index``."""
+    contact = np.broadcast_to(geo.contact, geo.distance.shape)
+    return costs.Geometry(distance=geo.distance[index], contact=contact[index],
+                          cpa_index=geo.cpa_index[index], min_distance=geo.min_distance[index],
+                          lateral_at_cpa=geo.lateral_at_cpa[index],
+                          crosses_ahead=geo.crosses_ahead[index],
+                          ahead_distance=geo.ahead_distance[index])
+
+
 def _last_label(history: list[tuple[float, str]]) -> Situation | None:
     """The last label other than safe in a label history (None: never engaged)."""
     for _, value in reversed(history):
@@ -568,14 +648,9 @@ def _last_label(history: list[tuple[float, str]]) -> Situation | None:
     return None
 
 
-def _row(geo: costs.Geometry, index: int) -> costs.Geometry:
-    """The geometry of one behaviour (first axis of length 1)."""
-    sl = slice(index, index + 1)
-    return costs.Geometry(distance=geo.distance[sl], contact=geo.contact[sl],
-                          cpa_index=geo.cpa_index[sl], min_distance=geo.min_distance[sl],
-                          lateral_at_cpa=geo.lateral_at_cpa[sl],
-                          crosses_ahead=geo.crosses_ahead[sl],
-                          ahead_distance=geo.ahead_distance[sl])
+def _rows(pred: Prediction, first: int, count: int) -> Prediction:
+    """``count`` behaviours of a prediction from ``first`` on."""
+    return select(pred, slice(first, first + count))
 
 
 def _wide_pass(rel: FloatArray, target_v: FloatArray, own_v: FloatArray, horizon: float,

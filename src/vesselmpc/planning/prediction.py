@@ -24,6 +24,7 @@ held over 900 s ran every starboard alteration straight on into the islands ahea
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,7 +104,344 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
             target k is at least ``floor_release[k]`` away and its range opens both
             with own predicted velocity and with the route resumed at route speed
             (the planner's own test, :func:`floor_released`).
+
+    Without ``floor_release`` a behaviour's command is constant until its return
+    (the held course raised to the floors, the reduced speed), so the response up to
+    the return is simulated first for every behaviour at once (:func:`_held`), the
+    return step is found on it for every step and target in one go (:func:`_clear_steps`),
+    and only the returns to the route are then stepped (:func:`_returns`): the same
+    arithmetic in the same order as one step at a time for every behaviour, so the
+    same numbers, with a third of the numpy calls.
     """
+    if floor_release is not None:
+        return _simulate_stepwise(route, settings, start, route_speed, offsets, factors,
+                                  nominal, hold_course, target_position, target_velocity,
+                                  release_distance, floors=floors, floor_exempt=floor_exempt,
+                                  pass_astern=pass_astern, floor_release=floor_release)
+    n_b = offsets.size
+    steps = settings.steps
+    fl = np.zeros(0) if floors is None else np.asarray(floors, dtype=float).reshape(-1)
+    has_floor = np.isfinite(fl)
+    fl = fl[has_floor]
+    binding = np.broadcast_to(has_floor[has_floor], (n_b, fl.size)).copy()  # (B, F)
+    if floor_exempt is not None:
+        binding &= ~np.asarray(floor_exempt, dtype=bool)[:, None]
+    raw = hold_course + offsets
+    held = _apply_floors(raw, fl, binding) if binding.any() else raw
+    slow = factors * route_speed
+    n_k = target_position.shape[0]
+    if n_k == 0 or nominal.all():  # every behaviour returns at once
+        state = np.empty((steps + 1, 2, n_b))
+        position = np.empty((steps + 1, 2, n_b))
+        rate = np.empty((steps + 1, n_b))
+        state[0, 0], state[0, 1] = start.course, max(start.speed, 0.0)
+        position[0, 0], position[0, 1] = start.north, start.east
+        clear_step = np.zeros(n_b, dtype=np.int64)
+    else:
+        state, position, rate = _held(settings, start, held, slow)
+        astern = (np.zeros(n_k, dtype=bool) if pass_astern is None
+                  else np.asarray(pass_astern, dtype=bool).reshape(n_k))
+        clear_step = _clear_steps(route, settings, route_speed, position, nominal,
+                                  target_position, target_velocity, release_distance, astern)
+    _returns(route, settings, route_speed, state, position, rate, clear_step, raw, slow, fl,
+             binding)
+    rate[steps] = rate[steps - 1]
+    return Prediction(t=np.arange(steps + 1, dtype=float) * settings.time_step,
+                      position=np.ascontiguousarray(position.transpose(2, 0, 1)),
+                      course=np.ascontiguousarray(state[:, 0, :].T),
+                      speed=np.ascontiguousarray(state[:, 1, :].T),
+                      rate=np.ascontiguousarray(rate.T), clear_step=clear_step)
+
+
+_SCALAR_ROWS = 6
+"""At most this many distinct returns to a route of one leg are stepped one by one in
+Python floats (a numpy step of all of them costs as much as several of those)."""
+
+
+def _response(settings: PlannerSettings) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The response model's time constants, lower and upper rate limits, ``(2, 1)``
+    each: course (s, rad/s) and speed (s, m/s^2)."""
+    tcu = np.array([[settings.course_time_constant], [settings.speed_time_constant]])
+    high = np.array([[settings.turn_rate], [settings.acceleration]])
+    return tcu, -high, high
+
+
+def _step(command: FloatArray, now: FloatArray, rate: FloatArray, after: FloatArray,
+          response: tuple[FloatArray, FloatArray, FloatArray], dt: float,
+          scratch: FloatArray) -> None:
+    """One step of the response model for ``(2, B)`` states ``now`` (course rad, speed
+    m/s) and commands: the rates (rad/s, m/s^2) into ``rate``, the next states into
+    ``after`` (``scratch``: a ``(2, B)`` work array)."""
+    tcu, low, high = response
+    np.subtract(command, now, out=rate)
+    err = rate[0]
+    np.add(err, np.pi, out=err)
+    np.remainder(err, 2.0 * np.pi, out=err)
+    np.subtract(err, np.pi, out=err)
+    np.divide(rate, tcu, out=rate)
+    np.maximum(rate, low, out=rate)
+    np.minimum(rate, high, out=rate)
+    np.multiply(rate, dt, out=scratch)
+    np.add(now, scratch, out=after)
+    np.maximum(after[1], 0.0, out=after[1])
+
+
+def _lag(start: float, command: float, steps: int, time_constant: float, limit: float,
+         dt: float, wrap: bool) -> tuple[list[float], list[float]]:
+    """One first-order response to a constant command in Python floats, the arithmetic
+    of :func:`_step` (the course error wrapped with ``wrap``, the speed kept >= 0
+    without): the ``steps + 1`` values and the ``steps`` rates. A value that no longer
+    changes is a fixed point of the step and is repeated."""
+    pi, two_pi = np.pi, 2.0 * np.pi
+    values, rates = [start], []
+    x = start
+    for n in range(steps):
+        e = ((command - x + pi) % two_pi - pi) if wrap else (command - x)
+        r = e / time_constant
+        r = r if r >= -limit else -limit
+        r = r if r <= limit else limit
+        after = x + r * dt
+        if not wrap:
+            after = after if after >= 0.0 else 0.0
+        values.append(after)
+        rates.append(r)
+        if after == x:
+            values.extend([after] * (steps - 1 - n))
+            rates.extend([r] * (steps - 1 - n))
+            break
+        x = after
+    return values, rates
+
+
+def _held(settings: PlannerSettings, start: OwnStart, held: FloatArray,
+          slow: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Every behaviour on its held course and reduced speed over the whole horizon:
+    ``(T+1, 2, B)`` course (rad) and speed (m/s), ``(T+1, 2, B)`` north/east (m) and
+    ``(T+1, B)`` rate of turn (rad/s, the last one unset). The course and the speed
+    respond independently, each computed once per distinct command."""
+    dt, steps, n_b = settings.time_step, settings.steps, held.size
+    state = np.empty((steps + 1, 2, n_b))
+    rate = np.empty((steps + 1, n_b))
+    u0 = max(start.speed, 0.0)
+    for column, commands in ((0, held), (1, slow)):
+        distinct: dict[float, int] = {}
+        index = np.array([distinct.setdefault(float(c), len(distinct)) for c in commands])
+        runs = [_lag(start.course, c, steps, settings.course_time_constant,
+                     settings.turn_rate, dt, True) if column == 0 else
+                _lag(u0, c, steps, settings.speed_time_constant, settings.acceleration, dt,
+                     False) for c in distinct]
+        state[:, column] = np.array([r[0] for r in runs]).T[:, index]
+        if column == 0:
+            rate[:steps] = np.array([r[1] for r in runs]).T[:, index]
+    position = np.empty((steps + 1, 2, n_b))
+    position[0, 0] = start.north
+    position[0, 1] = start.east
+    chi = np.ascontiguousarray(state[1:, 0])
+    position[1:, 0] = state[1:, 1] * np.cos(chi) * dt
+    position[1:, 1] = state[1:, 1] * np.sin(chi) * dt
+    np.cumsum(position, axis=0, out=position)
+    return state, position, rate
+
+
+def _clear_steps(route: Route, settings: PlannerSettings, route_speed: float,
+                 position: FloatArray, nominal: BoolArray, target_position: FloatArray,
+                 target_velocity: FloatArray, release_distance: FloatArray,
+                 astern: BoolArray) -> IntArray:
+    """``(B,)`` every behaviour's first step of the return to the route (T+1: never;
+    0 for the nominal one) on its held motion ``position`` ``(T+1, 2, B)`` m: the first
+    step at which every engaged target is past and clear (:func:`simulate`)."""
+    steps = settings.steps
+    n_k = target_position.shape[0]
+    n_b = position.shape[2]
+    if n_k == 0 or nominal.all():
+        return np.zeros(n_b, dtype=np.int64)
+    north, east = position[:steps, 0], position[:steps, 1]  # (T, B)
+    los = route.los_course_ne(north, east, settings.lookahead, settings.max_intercept)
+    tn = target_position[:, :steps, 0].T[:, None, :]  # (T, 1, K)
+    te = target_position[:, :steps, 1].T[:, None, :]
+    vn, ve = target_velocity[:, 0], target_velocity[:, 1]
+    release2 = release_distance ** 2
+    # past and clear: beyond the release distance, and the range would keep opening
+    # if own ship resumed the route now
+    dn = tn - north[..., None]  # (T, B, K)
+    de = te - east[..., None]
+    wn = vn - (route_speed * np.cos(los))[..., None]
+    we = ve - (route_speed * np.sin(los))[..., None]
+    dot = dn * wn + de * we
+    ok = (dot > 0.0) & (dn * dn + de * de > release2)
+    if astern.any():
+        # the straight return's CPA: beyond the release distance, with own ship
+        # astern of the target there
+        a = np.flatnonzero(astern)
+        dn, de, wn, we, dot = dn[..., a], de[..., a], wn[..., a], we[..., a], dot[..., a]
+        w2 = np.maximum(wn * wn + we * we, 1e-12)
+        t_cpa = np.maximum(-dot / w2, 0.0)
+        cn, ce = dn + wn * t_cpa, de + we * t_cpa
+        ok[..., a] |= (cn * vn[a] + ce * ve[a] > 0.0) & (cn * cn + ce * ce > release2[a])
+    now: BoolArray = np.all(ok, axis=2)  # (T, B)
+    first = np.argmax(now, axis=0)
+    clear_step = np.where(now[first, np.arange(n_b)], first, steps + 1).astype(np.int64)
+    clear_step[nominal] = 0
+    return clear_step
+
+
+def _returns(route: Route, settings: PlannerSettings, route_speed: float, state: FloatArray,
+             position: FloatArray, rate: FloatArray, clear_step: IntArray, held: FloatArray,
+             slow: FloatArray, floors: FloatArray, binding: BoolArray) -> None:
+    """Replace the held motion (``state``, ``position``, ``rate`` of :func:`_held`) by
+    the return to the route at route speed from every behaviour's ``clear_step`` on:
+    the line-of-sight course (the held course ``held`` ``(B,)`` rad and the reduced
+    speed ``slow`` ``(B,)`` m/s before the return), raised to the ``floors`` ``(F,)``
+    rad that bind it (``binding`` ``(B, F)``).
+
+    Behaviours that return at the same step with the same command and floors return
+    alike; up to ``_SCALAR_ROWS`` distinct returns are stepped each on its own in Python
+    floats (:func:`_return_path`), more together with numpy from the first return on,
+    each held until its own."""
+    steps = settings.steps
+    rows = np.flatnonzero(clear_step < steps)
+    if rows.size == 0:
+        return
+    paths: dict[tuple[object, ...], list[int]] = {}
+    for b in rows.tolist():
+        c = int(clear_step[b])
+        key = (c, binding[b].tobytes()) if c == 0 else \
+            (c, float(held[b]), float(slow[b]), binding[b].tobytes())
+        paths.setdefault(key, []).append(b)
+    if len(paths) > _SCALAR_ROWS or route.n_legs != 1:
+        _returns_together(route, settings, route_speed, state, position, rate, clear_step,
+                          rows, held, slow, floors, binding)
+        return
+    for same in paths.values():
+        b = same[0]
+        c = int(clear_step[b])
+        values = _return_path(route, settings, route_speed, c, float(state[c, 0, b]),
+                              float(state[c, 1, b]), float(position[c, 0, b]),
+                              float(position[c, 1, b]), floors[binding[b]].tolist())
+        chi, u, north, east, r = (np.array(v)[:, None] for v in values)
+        state[c + 1:, 0, same] = chi
+        state[c + 1:, 1, same] = u
+        position[c + 1:, 0, same] = north
+        position[c + 1:, 1, same] = east
+        rate[c:steps, same] = r
+
+
+def _return_path(route: Route, settings: PlannerSettings, route_speed: float, first: int,
+                 chi: float, u: float, north: float, east: float,
+                 floors: list[float]) -> tuple[list[float], ...]:
+    """One behaviour's return to a route of one leg from step ``first`` (course rad, speed m/s,
+    position m there; the rule-17(c) ``floors`` that bind it, rad) in Python floats,
+    the arithmetic of :func:`_returns_together` (the transcendental functions numpy's,
+    on one-element arrays): course, speed, north and east after every step and the
+    rates of turn."""
+    dt, steps = settings.time_step, settings.steps
+    tc, tu = settings.course_time_constant, settings.speed_time_constant
+    r_max, a_max = settings.turn_rate, settings.acceleration
+    lookahead, intercept = settings.lookahead, settings.max_intercept
+    pi, two_pi = np.pi, 2.0 * np.pi
+    d0, d1 = (float(x) for x in route.leg_direction(0))
+    s0, s1 = (float(x) for x in route.leg_start(0))
+    leg_course = float(route.courses[0])
+    buf = np.empty(1)
+    out: tuple[list[float], ...] = ([], [], [], [], [])
+    chis, us, norths, easts, rates = out
+    for _ in range(first, steps):
+        # Route.los_course on the one leg
+        buf[0] = (d0 * (east - s1) - d1 * (north - s0)) / lookahead
+        np.arctan(buf, out=buf)
+        off = float(buf[0])
+        off = off if off >= -intercept else -intercept
+        off = off if off <= intercept else intercept
+        cmd = leg_course - off
+        if floors:
+            # _apply_floors for one row
+            raise_by = 0.0
+            for f in floors:
+                below = -((cmd - f + pi) % two_pi - pi)
+                below = below if below >= 0.0 else 0.0
+                raise_by = below if below >= raise_by else raise_by
+            cmd = cmd + raise_by
+        r = ((cmd - chi + pi) % two_pi - pi) / tc
+        r = r if r >= -r_max else -r_max
+        r = r if r <= r_max else r_max
+        du = (route_speed - u) / tu
+        du = du if du >= -a_max else -a_max
+        du = du if du <= a_max else a_max
+        chi = chi + r * dt
+        u = u + du * dt
+        u = u if u >= 0.0 else 0.0
+        buf[0] = chi
+        np.cos(buf, out=buf)
+        north = north + u * float(buf[0]) * dt
+        buf[0] = chi
+        np.sin(buf, out=buf)
+        east = east + u * float(buf[0]) * dt
+        chis.append(chi)
+        us.append(u)
+        norths.append(north)
+        easts.append(east)
+        rates.append(r)
+    return out
+
+
+def _returns_together(route: Route, settings: PlannerSettings, route_speed: float,
+                      state: FloatArray, position: FloatArray, rate: FloatArray,
+                      clear_step: IntArray, rows: IntArray, held: FloatArray,
+                      slow: FloatArray, floors: FloatArray, binding: BoolArray) -> None:
+    """:func:`_returns` of the behaviours ``rows`` stepped together with numpy from the
+    first return on, those that return later held until theirs (to the last bit the
+    held motion)."""
+    dt, steps = settings.time_step, settings.steps
+    first = clear_step[rows]
+    n0 = int(first.min())
+    response = _response(settings)
+    bind = binding[rows]
+    any_bind = bool(bind.any())
+    n_r = rows.size
+    ret_state = np.empty((steps + 1, 2, n_r))
+    ret_pos = np.empty((steps + 1, 2, n_r))
+    ret_rate = np.empty((steps + 1, 2, n_r))
+    ret_state[n0] = state[n0][:, rows]
+    ret_pos[n0] = position[n0][:, rows]
+    waiting = np.arange(steps)[:, None] < first[None, :]  # (T, R): still held
+    command = np.empty((steps, 2, n_r))
+    command[:, 1] = np.where(waiting, slow[rows][None, :], route_speed)
+    held_r = held[rows]
+    move = np.empty((2, n_r))
+    scratch = np.empty((2, n_r))
+    cos_move, sin_move = move
+    lookahead, intercept = settings.lookahead, settings.max_intercept
+    last = int(first.max())
+    raise_floors = _floor_raiser(floors, bind) if any_bind else None
+    for n in range(n0, steps):
+        here, cmd, after = ret_pos[n], command[n], ret_state[n + 1]
+        course = cmd[0]
+        route.los_course_ne(here[0], here[1], lookahead, intercept, out=course)
+        if n < last:
+            np.copyto(course, held_r, where=waiting[n])
+        if raise_floors is not None:
+            raise_floors(course)
+        _step(cmd, ret_state[n], ret_rate[n], after, response, dt, scratch)
+        np.cos(after[0], out=cos_move)
+        np.sin(after[0], out=sin_move)
+        np.multiply(after[1], move, out=move)
+        np.multiply(move, dt, out=move)
+        np.add(here, move, out=ret_pos[n + 1])
+    state[n0 + 1:, :, rows] = ret_state[n0 + 1:]
+    position[n0 + 1:, :, rows] = ret_pos[n0 + 1:]
+    rate[n0:steps, rows] = ret_rate[n0:steps, 0]
+
+
+def _simulate_stepwise(route: Route, settings: PlannerSettings, start: OwnStart,
+                       route_speed: float, offsets: FloatArray, factors: FloatArray,
+                       nominal: BoolArray, hold_course: float, target_position: FloatArray,
+                       target_velocity: FloatArray, release_distance: FloatArray,
+                       floors: FloatArray | None = None,
+                       floor_exempt: BoolArray | None = None,
+                       pass_astern: BoolArray | None = None,
+                       floor_release: FloatArray | None = None) -> Prediction:
+    """:func:`simulate` one prediction step at a time for every behaviour (the floors
+    lifting along the prediction with ``floor_release``)."""
     dt = settings.time_step
     steps = settings.steps
     n_b = offsets.size
@@ -217,6 +555,35 @@ def floor_released(dn: FloatArray, de: FloatArray, vn: FloatArray, ve: FloatArra
                       dtype=bool)
 
 
+def _floor_raiser(floors: FloatArray, binding: BoolArray) -> Callable[[FloatArray], None]:
+    """:func:`_apply_floors` in place on commands ``(B,)`` for fixed ``floors`` and
+    ``binding`` ``(B, F)``, the same numbers with fewer numpy calls when there is one
+    floor (``-below`` is ``pi - (... % 2 pi)``, exactly)."""
+    # the same floor twice (hypotheses of one target) raises the command once
+    _, first = np.unique(floors, return_index=True)
+    keep = np.sort(first)
+    if all(np.array_equal(binding[:, j], binding[:, keep[0]]) for j in range(floors.size)):
+        floors, binding = floors[keep], binding[:, keep]
+    if floors.size != 1:
+        def general(cmd: FloatArray) -> None:
+            cmd[...] = _apply_floors(cmd, floors, binding)
+        return general
+    floor = float(floors[0])
+    bound = None if binding.all() else binding[:, 0]
+    work = np.empty(binding.shape[0])
+
+    def one(cmd: FloatArray) -> None:
+        np.subtract(cmd, floor, out=work)
+        np.add(work, np.pi, out=work)
+        np.remainder(work, 2.0 * np.pi, out=work)
+        np.subtract(np.pi, work, out=work)
+        np.maximum(work, 0.0, out=work)
+        if bound is not None:
+            np.copyto(work, 0.0, where=~bound)
+        np.add(cmd, work, out=cmd)
+    return one
+
+
 def _apply_floors(cmd: FloatArray, floors: FloatArray, binding: BoolArray) -> FloatArray:
     """Raise the commands ``(B,)`` to the rule-17(c) floors ``(K,)`` where ``binding``
     ``(B, K)`` (the floor is finite and still holds for that behaviour)."""
@@ -229,6 +596,13 @@ def _apply_floors(cmd: FloatArray, floors: FloatArray, binding: BoolArray) -> Fl
 
 def select(pred: Prediction, rows: slice) -> Prediction:
     """The behaviours ``rows`` of a prediction."""
+    return Prediction(t=pred.t, position=pred.position[rows], course=pred.course[rows],
+                      speed=pred.speed[rows], rate=pred.rate[rows],
+                      clear_step=pred.clear_step[rows])
+
+
+def take(pred: Prediction, rows: NDArray[np.intp]) -> Prediction:
+    """The behaviours ``rows`` (indices) of a prediction."""
     return Prediction(t=pred.t, position=pred.position[rows], course=pred.course[rows],
                       speed=pred.speed[rows], rate=pred.rate[rows],
                       clear_step=pred.clear_step[rows])

@@ -55,6 +55,14 @@ class Route:
         self._dir = legs / self._length[:, None]
         self.courses = np.arctan2(self._dir[:, 1], self._dir[:, 0])
 
+    def leg_direction(self, leg: int) -> FloatArray:
+        """Unit vector ``[north, east]`` of a leg."""
+        return np.asarray(self._dir[leg], dtype=float)
+
+    def leg_start(self, leg: int) -> FloatArray:
+        """First point ``[north, east]`` of a leg, m."""
+        return np.asarray(self._start[leg], dtype=float)
+
     @property
     def n_legs(self) -> int:
         return int(self._length.size)
@@ -88,6 +96,35 @@ class Route:
         leg, cross = self.nearest_leg(points)
         intercept = np.clip(np.arctan(cross / lookahead), -max_intercept, max_intercept)
         return np.asarray(self.courses[leg] - intercept, dtype=float)
+
+    def los_course_ne(self, north: FloatArray, east: FloatArray, lookahead: float,
+                      max_intercept: float, out: FloatArray | None = None) -> FloatArray:
+        """:meth:`los_course` of the points ``(north, east)`` (two arrays of one shape,
+        m), the same numbers, into ``out`` when given (rad): on a route of one leg with
+        ten numpy calls and no temporaries (the planner's prediction calls it once per
+        prediction step)."""
+        if self.n_legs != 1:
+            los = self.los_course(np.stack([north, east], axis=-1), lookahead, max_intercept)
+            if out is None:
+                return los
+            out[...] = los
+            return out
+        d = self._dir[0]
+        if out is None:
+            out = np.empty(np.shape(north))
+        tmp = np.empty_like(out)
+        # the cross-track error of nearest_leg, then the intercept of los_course
+        np.subtract(east, self._start[0, 1], out=out)
+        np.multiply(d[0], out, out=out)
+        np.subtract(north, self._start[0, 0], out=tmp)
+        np.multiply(d[1], tmp, out=tmp)
+        np.subtract(out, tmp, out=out)
+        np.divide(out, lookahead, out=out)
+        np.arctan(out, out=out)
+        np.maximum(out, -max_intercept, out=out)
+        np.minimum(out, max_intercept, out=out)
+        np.subtract(self.courses[0], out, out=out)
+        return out
 
     def cross_track(self, points: ArrayLike) -> FloatArray:
         """Signed distance from the route, m (+ starboard)."""
