@@ -96,7 +96,17 @@ def test_fast_prediction_gives_the_reference_numbers(route_name: str) -> None:
         args = (route, s, case["start"], U, off, fac, nom, float(rng.uniform(-0.3, 0.3)),
                 case["target_position"], case["target_velocity"], case["release_distance"])
         kw = {"floors": floors, "floor_exempt": exempt, "pass_astern": astern}
-        _assert_same(simulate(*args, **kw), reference(*args, **kw))
+        want = reference(*args, **kw)
+        _assert_same(simulate(*args, **kw), want)
+        # the returns stepped for the nominal behaviour alone, then kept (the
+        # planner's memo of one step)
+        memo: dict[Any, Any] = {}
+        if nom.any():
+            one = np.flatnonzero(nom)[:1]
+            simulate(*args[:4], off[one], fac[one], nom[one], *args[7:], floors=floors,
+                     pass_astern=astern, memo=memo)
+        _assert_same(simulate(*args, **kw, memo=memo), want)
+        assert not nom.any() or route.n_legs > 1 or memo
         if floors is not None:  # the floors lifting along the prediction
             kw["floor_release"] = rng.uniform(300.0, 1500.0, n_k)
             _assert_same(simulate(*args, **kw), reference(*args, **kw))
@@ -170,7 +180,10 @@ def test_the_planner_decides_as_with_the_reference_prediction(
     targets), the planner takes the same decisions with the same predicted
     trajectories as with the reference prediction and the geometry of every row."""
     fast = _plan_run(60, ellipse)
-    monkeypatch.setattr(planner_module, "simulate", reference)
+    def oracle(*args: Any, memo: Any = None, **kw: Any) -> Prediction:
+        return reference(*args, **kw)
+
+    monkeypatch.setattr(planner_module, "simulate", oracle)
     monkeypatch.setattr(planner_module._GeometryMemo, "__call__",
                         lambda self, pred: self._compute(pred))
     slow = _plan_run(60, ellipse)

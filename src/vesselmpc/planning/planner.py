@@ -31,6 +31,7 @@ from vesselmpc.planning.decision import Decision, PlannedTrajectory
 from vesselmpc.planning.prediction import (
     OwnStart,
     Prediction,
+    ReturnMemo,
     floor_released,
     select,
     simulate,
@@ -141,6 +142,7 @@ class ScenarioPlanner:
         self._since = -math.inf
         self._last_course: float | None = None
         self._fresh_give_way = False
+        self._memo: ReturnMemo = {}
         self.decisions: list[Decision] = []
 
     # -- public -----------------------------------------------------------------------
@@ -174,6 +176,7 @@ class ScenarioPlanner:
         # no rule-17(c) floor, for releasing stand-on labels; the nominal behaviour
         # itself when no floor binds): every behaviour is predicted once, after them
         # (the return-to-route rule depends on the engaged targets)
+        self._memo = {}  # the returns to the route predicted this step
         nominal, resumed, every = self._simulate_nominal(start, hold, scen, rows, release)
         nominal_geo = geometry(nominal)
         resumed_geo = nominal_geo if resumed is None else geometry(resumed)
@@ -342,7 +345,7 @@ class ScenarioPlanner:
         return simulate(self.route, self.settings, start, self.route_speed,
                         self.offsets[which], self.factors[which], self._nominal[which], hold,
                         tpos, tvel, rel_d, floors=floors, floor_exempt=free,
-                        pass_astern=astern)
+                        pass_astern=astern, memo=self._memo)
 
     def _simulate_nominal(self, start: OwnStart, hold: float, scen: TargetScenarios,
                           rows: FloatArray, release: FloatArray

@@ -69,13 +69,21 @@ class Prediction:
     clear_step: IntArray
 
 
+ReturnMemo = dict[tuple[object, ...], tuple[FloatArray, ...]]
+"""Returns to the route already stepped for one start of a plan (:func:`simulate`'s
+``memo``): by step of the return, held course and speed before it (rad, m/s) and the
+floors that bind it, the course, speed, north, east after every step from there and
+the rates of turn."""
+
+
 def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_speed: float,
              offsets: FloatArray, factors: FloatArray, nominal: BoolArray, hold_course: float,
              target_position: FloatArray, target_velocity: FloatArray,
              release_distance: FloatArray, floors: FloatArray | None = None,
              floor_exempt: BoolArray | None = None,
              pass_astern: BoolArray | None = None,
-             floor_release: FloatArray | None = None) -> Prediction:
+             floor_release: FloatArray | None = None,
+             memo: ReturnMemo | None = None) -> Prediction:
     """Simulate every behaviour.
 
     Args:
@@ -104,6 +112,9 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
             target k is at least ``floor_release[k]`` away and its range opens both
             with own predicted velocity and with the route resumed at route speed
             (the planner's own test, :func:`floor_released`).
+        memo: returns to the route stepped before from the same start, with the same
+            route, settings and route speed (a dict the caller keeps for one plan;
+            None: none), taken from and added to.
 
     Without ``floor_release`` a behaviour's command is constant until its return
     (the held course raised to the floors, the reduced speed), so the response up to
@@ -144,7 +155,7 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
         clear_step = _clear_steps(route, settings, route_speed, position, nominal,
                                   target_position, target_velocity, release_distance, astern)
     _returns(route, settings, route_speed, state, position, rate, clear_step, raw, slow, fl,
-             binding)
+             binding, memo)
     rate[steps] = rate[steps - 1]
     return Prediction(t=np.arange(steps + 1, dtype=float) * settings.time_step,
                       position=np.ascontiguousarray(position.transpose(2, 0, 1)),
@@ -287,7 +298,8 @@ def _clear_steps(route: Route, settings: PlannerSettings, route_speed: float,
 
 def _returns(route: Route, settings: PlannerSettings, route_speed: float, state: FloatArray,
              position: FloatArray, rate: FloatArray, clear_step: IntArray, held: FloatArray,
-             slow: FloatArray, floors: FloatArray, binding: BoolArray) -> None:
+             slow: FloatArray, floors: FloatArray, binding: BoolArray,
+             memo: ReturnMemo | None) -> None:
     """Replace the held motion (``state``, ``position``, ``rate`` of :func:`_held`) by
     the return to the route at route speed from every behaviour's ``clear_step`` on:
     the line-of-sight course (the held course ``held`` ``(B,)`` rad and the reduced
@@ -295,8 +307,9 @@ def _returns(route: Route, settings: PlannerSettings, route_speed: float, state:
     rad that bind it (``binding`` ``(B, F)``).
 
     Behaviours that return at the same step with the same command and floors return
-    alike; up to ``_SCALAR_ROWS`` distinct returns are stepped each on its own in Python
-    floats (:func:`_return_path`), more together with numpy from the first return on,
+    alike; a return found in ``memo`` is taken from it; up to ``_SCALAR_ROWS`` distinct
+    others are stepped each on its own in Python floats (:func:`_return_path`, and
+    kept in ``memo``), more together with numpy from the first of their returns on,
     each held until its own."""
     steps = settings.steps
     rows = np.flatnonzero(clear_step < steps)
@@ -305,25 +318,46 @@ def _returns(route: Route, settings: PlannerSettings, route_speed: float, state:
     paths: dict[tuple[object, ...], list[int]] = {}
     for b in rows.tolist():
         c = int(clear_step[b])
-        key = (c, binding[b].tobytes()) if c == 0 else \
-            (c, float(held[b]), float(slow[b]), binding[b].tobytes())
+        bound = tuple(sorted(set(floors[binding[b]].tolist())))
+        # the held motion before the return matters only after a held step
+        key: tuple[object, ...] = (c, bound) if c == 0 else \
+            (c, float(held[b]), float(slow[b]), bound)
         paths.setdefault(key, []).append(b)
-    if len(paths) > _SCALAR_ROWS or route.n_legs != 1:
-        _returns_together(route, settings, route_speed, state, position, rate, clear_step,
-                          rows, held, slow, floors, binding)
+    todo: dict[tuple[object, ...], list[int]] = {}
+    for key, same in paths.items():
+        known = None if memo is None else memo.get(key)
+        if known is None:
+            todo[key] = same
+        else:
+            _fill(state, position, rate, int(clear_step[same[0]]), same, known)
+    if not todo:
         return
-    for same in paths.values():
+    if len(todo) > _SCALAR_ROWS or route.n_legs != 1:
+        _returns_together(route, settings, route_speed, state, position, rate, clear_step,
+                          np.sort(np.concatenate([np.array(v) for v in todo.values()])),
+                          held, slow, floors, binding)
+        return
+    for key, same in todo.items():
         b = same[0]
         c = int(clear_step[b])
-        values = _return_path(route, settings, route_speed, c, float(state[c, 0, b]),
-                              float(state[c, 1, b]), float(position[c, 0, b]),
-                              float(position[c, 1, b]), floors[binding[b]].tolist())
-        chi, u, north, east, r = (np.array(v)[:, None] for v in values)
-        state[c + 1:, 0, same] = chi
-        state[c + 1:, 1, same] = u
-        position[c + 1:, 0, same] = north
-        position[c + 1:, 1, same] = east
-        rate[c:steps, same] = r
+        values = tuple(np.array(v) for v in _return_path(
+            route, settings, route_speed, c, float(state[c, 0, b]), float(state[c, 1, b]),
+            float(position[c, 0, b]), float(position[c, 1, b]), floors[binding[b]].tolist()))
+        _fill(state, position, rate, c, same, values)
+        if memo is not None:
+            memo[key] = values
+
+
+def _fill(state: FloatArray, position: FloatArray, rate: FloatArray, first: int,
+          rows: list[int], values: tuple[FloatArray, ...]) -> None:
+    """Write one return (:func:`_return_path`'s course, speed, north, east and rates,
+    from step ``first``) into the behaviours ``rows``."""
+    chi, u, north, east, r = (v[:, None] for v in values)
+    state[first + 1:, 0, rows] = chi
+    state[first + 1:, 1, rows] = u
+    position[first + 1:, 0, rows] = north
+    position[first + 1:, 1, rows] = east
+    rate[first:first + r.shape[0], rows] = r
 
 
 def _return_path(route: Route, settings: PlannerSettings, route_speed: float, first: int,
