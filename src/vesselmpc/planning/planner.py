@@ -143,6 +143,7 @@ class ScenarioPlanner:
         self._last_course: float | None = None
         self._fresh_give_way = False
         self._memo: ReturnMemo = {}
+        self._step_cache: dict[tuple[object, ...], FloatArray | BoolArray] = {}
         self.decisions: list[Decision] = []
 
     # -- public -----------------------------------------------------------------------
@@ -177,6 +178,7 @@ class ScenarioPlanner:
         # itself when no floor binds): every behaviour is predicted once, after them
         # (the return-to-route rule depends on the engaged targets)
         self._memo = {}  # the returns to the route predicted this step
+        self._step_cache = {}  # floors and released targets this step, by engaged set
         nominal, resumed, every = self._simulate_nominal(start, hold, scen, rows, release)
         nominal_geo = geometry(nominal)
         resumed_geo = nominal_geo if resumed is None else geometry(resumed)
@@ -201,7 +203,8 @@ class ScenarioPlanner:
                           f"{math.degrees(self.offsets[choice]):+.0f} deg, speed "
                           f"x{self.factors[choice]:.2f} (the route's way back is blocked)")
         else:
-            choice, reason, total = self._choose(t, geo, pred, engaged, rows, start, land)
+            choice, reason, total = self._choose(t, geo, pred, engaged, rows, start, land,
+                                                 geometry.last)
         if choice != self._current:
             self._since = t
         self._current = choice
@@ -252,6 +255,15 @@ class ScenarioPlanner:
         the range opening on own course and with the route resumed; a faster ship
         that has overtaken stays labelled until 1500 m ahead, and its floor must not
         hold own ship on a parallel track into whatever lies ahead)."""
+        key = ("floors", tuple(engaged),
+               np.array([self._labels[i].floor for i in engaged], dtype=float).tobytes())
+        known = self._step_cache.get(key)
+        if known is None:
+            known = self._step_cache[key] = self._floors_now(start, rows, engaged)
+        return np.array(known, dtype=float)
+
+    def _floors_now(self, start: OwnStart, rows: FloatArray, engaged: list[int]) -> FloatArray:
+        """:meth:`_floors`, computed (once per step and engaged set)."""
         heading = math.atan2(math.sin(start.course), math.cos(start.course))
         floors = np.array([math.nan if 0.0 <= wrap_angle(math.atan2(
             rows[i, 1] - start.east, rows[i, 0] - start.north) - heading) <= _STARBOARD_SIDE
@@ -265,6 +277,15 @@ class ScenarioPlanner:
         (:func:`~vesselmpc.planning.prediction.floor_released`)."""
         if not engaged:
             return np.zeros(0, dtype=bool)
+        key = ("released", tuple(engaged))
+        known = self._step_cache.get(key)
+        if known is None:
+            known = self._step_cache[key] = self._released_now(start, rows, engaged)
+        return np.array(known, dtype=bool)
+
+    def _released_now(self, start: OwnStart, rows: FloatArray,
+                      engaged: list[int]) -> BoolArray:
+        """:meth:`_released`, computed (once per step and engaged set)."""
         s = self.settings
         here = np.array([[start.north, start.east]])
         back = float(self.route.los_course(here, s.lookahead, s.max_intercept)[0])
@@ -494,8 +515,10 @@ class ScenarioPlanner:
         return changed
 
     def _choose(self, t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
-                rows: FloatArray, start: OwnStart,
-                land: FloatArray) -> tuple[int, str, float]:
+                rows: FloatArray, start: OwnStart, land: FloatArray,
+                paths: IntArray) -> tuple[int, str, float]:
+        """The behaviour to take, why and its cost (``paths`` ``(B,)``: the same number
+        for behaviours of the same path, :class:`_GeometryMemo`)."""
         s = self.settings
         labels = [lab.situation for lab in self._labels]
         port_side = []
@@ -504,7 +527,12 @@ class ScenarioPlanner:
             port_side.append(wrap_angle(math.atan2(rel[1], rel[0]) - start.course) < 0.0)
         trusted = np.array([lab.situation.stand_on and not lab.stand_on_free
                             for lab in self._labels], dtype=bool)
-        risk = costs.risk(geo, pred.t, s, trusted, self._nominal) + land
+        # the risk of each distinct path once (the nominal behaviour's on its own:
+        # it trusts the stand-on targets)
+        _, first, inverse = np.unique(2 * paths + self._nominal, return_index=True,
+                                      return_inverse=True)
+        risk = costs.risk(_take_rows(geo, first), pred.t, s, trusted,
+                          self._nominal[first])[inverse] + land
         rules = costs.colregs_penalty(geo, labels, [lab.stand_on_free for lab in self._labels],
                                       port_side, self.offsets, self._nominal, s)
         dev = (costs.deviation(self.offsets, self.factors, self._nominal, s)
@@ -603,6 +631,9 @@ class _GeometryMemo:
         self._index: dict[bytes, int] = {}
         self._parts: list[costs.Geometry] = []
         self._bank: costs.Geometry | None = None
+        self.last: IntArray = np.zeros(0, dtype=np.intp)
+        """Of the last prediction: every behaviour's path (the same number for the
+        same path)."""
 
     def __call__(self, pred: Prediction) -> costs.Geometry:
         keys = [p.tobytes() + c.tobytes() for p, c in zip(pred.position, pred.course,
@@ -620,7 +651,8 @@ class _GeometryMemo:
             self._bank = None
         if self._bank is None:
             self._bank = _concat(self._parts)
-        return _take_rows(self._bank, np.array([self._index[k] for k in keys], dtype=np.intp))
+        self.last = np.array([self._index[k] for k in keys], dtype=np.intp)
+        return _take_rows(self._bank, self.last)
 
 
 def _concat(parts: list[costs.Geometry]) -> costs.Geometry:

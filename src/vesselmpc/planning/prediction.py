@@ -164,9 +164,10 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
                       rate=np.ascontiguousarray(rate.T), clear_step=clear_step)
 
 
-_SCALAR_ROWS = 6
-"""At most this many distinct returns to a route of one leg are stepped one by one in
-Python floats (a numpy step of all of them costs as much as several of those)."""
+_SCALAR_STEPS = 5.0
+"""Distinct returns to a route of one leg are stepped one by one in Python floats
+while that takes at most this many times the steps of stepping them together with
+numpy (a numpy step of all of them costs about as much as five steps of one)."""
 
 
 def _response(settings: PlannerSettings) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -307,10 +308,10 @@ def _returns(route: Route, settings: PlannerSettings, route_speed: float, state:
     rad that bind it (``binding`` ``(B, F)``).
 
     Behaviours that return at the same step with the same command and floors return
-    alike; a return found in ``memo`` is taken from it; up to ``_SCALAR_ROWS`` distinct
-    others are stepped each on its own in Python floats (:func:`_return_path`, and
-    kept in ``memo``), more together with numpy from the first of their returns on,
-    each held until its own."""
+    alike; a return found in ``memo`` is taken from it; the distinct others are
+    stepped each on its own in Python floats (:func:`_return_path`, and kept in
+    ``memo``) while that is cheaper (``_SCALAR_STEPS``), else together with numpy
+    from the first of their returns on, each held until its own."""
     steps = settings.steps
     rows = np.flatnonzero(clear_step < steps)
     if rows.size == 0:
@@ -332,7 +333,10 @@ def _returns(route: Route, settings: PlannerSettings, route_speed: float, state:
             _fill(state, position, rate, int(clear_step[same[0]]), same, known)
     if not todo:
         return
-    if len(todo) > _SCALAR_ROWS or route.n_legs != 1:
+    # a step of one return in Python floats costs about a fifth of a numpy step of all
+    firsts = [int(clear_step[same[0]]) for same in todo.values()]
+    alone = sum(steps - c for c in firsts)
+    if alone > _SCALAR_STEPS * (steps - min(firsts)) or route.n_legs != 1:
         _returns_together(route, settings, route_speed, state, position, rate, clear_step,
                           np.sort(np.concatenate([np.array(v) for v in todo.values()])),
                           held, slow, floors, binding)
