@@ -178,14 +178,18 @@ def test_the_planner_decides_as_with_the_reference_prediction(
         ellipse: bool, monkeypatch: pytest.MonkeyPatch) -> None:
     """Among eight targets (labels engaged and released, floors, hypotheses of turning
     targets), the planner takes the same decisions with the same predicted
-    trajectories as with the reference prediction and the geometry of every row."""
+    trajectories as with the reference prediction and the geometry and risk of every
+    row."""
     fast = _plan_run(60, ellipse)
     def oracle(*args: Any, memo: Any = None, **kw: Any) -> Prediction:
         return reference(*args, **kw)
 
     monkeypatch.setattr(planner_module, "simulate", oracle)
-    monkeypatch.setattr(planner_module._GeometryMemo, "__call__",
-                        lambda self, pred: self._compute(pred))
+    def every_row(self: Any, pred: Prediction) -> Any:
+        self.last = np.arange(pred.position.shape[0])  # every path its own
+        return self._compute(pred)
+
+    monkeypatch.setattr(planner_module._GeometryMemo, "__call__", every_row)
     slow = _plan_run(60, ellipse)
     assert any(d[4] for d in fast)  # some targets were engaged
     assert fast == slow

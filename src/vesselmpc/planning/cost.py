@@ -70,15 +70,16 @@ def geometry(pred: Prediction, target_position: FloatArray, target_heading: Floa
     rel_cpa = np.take_along_axis(rel, idx[..., None, None], axis=2)[:, :, 0, :]
     course_cpa = np.take_along_axis(pred.course, idx, axis=1)
     lateral = np.cos(course_cpa) * rel_cpa[..., 1] - np.sin(course_cpa) * rel_cpa[..., 0]
-    # own position relative to the target, in the target's frame
+    # own position relative to the target, in the target's frame: on its starboard
+    # side when -(hn rel_e - he rel_n) > 0, i.e. hn rel_e - he rel_n < 0
     hn, he = np.cos(target_heading)[None, :, None], np.sin(target_heading)[None, :, None]
-    along = -(rel[..., 0] * hn + rel[..., 1] * he)
-    side = -(hn * rel[..., 1] - he * rel[..., 0])
-    sign = side > 0.0
+    sign = hn * rel[..., 1] - he * rel[..., 0] < 0.0
     change = sign[..., 1:] != sign[..., :-1]
     first = np.argmax(change, axis=2)
     crossed = change.any(axis=2)
-    along_at = np.take_along_axis(along[..., 1:], first[..., None], axis=2)[..., 0]
+    # how far ahead of the target, where own ship first crosses its track
+    rel_at = np.take_along_axis(rel[:, :, 1:], first[..., None, None], axis=2)[:, :, 0, :]
+    along_at = -(rel_at[..., 0] * hn[..., 0] + rel_at[..., 1] * he[..., 0])
     ahead = crossed & (along_at > 0.0) & (along_at < ahead_limit)
     return Geometry(distance=dist, contact=contact, cpa_index=idx, min_distance=min_d,
                     lateral_at_cpa=lateral, crosses_ahead=ahead,

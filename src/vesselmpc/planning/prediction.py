@@ -170,40 +170,12 @@ while that takes at most this many times the steps of stepping them together wit
 numpy (a numpy step of all of them costs about as much as five steps of one)."""
 
 
-def _response(settings: PlannerSettings) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """The response model's time constants, lower and upper rate limits, ``(2, 1)``
-    each: course (s, rad/s) and speed (s, m/s^2)."""
-    tcu = np.array([[settings.course_time_constant], [settings.speed_time_constant]])
-    high = np.array([[settings.turn_rate], [settings.acceleration]])
-    return tcu, -high, high
-
-
-def _step(command: FloatArray, now: FloatArray, rate: FloatArray, after: FloatArray,
-          response: tuple[FloatArray, FloatArray, FloatArray], dt: float,
-          scratch: FloatArray) -> None:
-    """One step of the response model for ``(2, B)`` states ``now`` (course rad, speed
-    m/s) and commands: the rates (rad/s, m/s^2) into ``rate``, the next states into
-    ``after`` (``scratch``: a ``(2, B)`` work array)."""
-    tcu, low, high = response
-    np.subtract(command, now, out=rate)
-    err = rate[0]
-    np.add(err, np.pi, out=err)
-    np.remainder(err, 2.0 * np.pi, out=err)
-    np.subtract(err, np.pi, out=err)
-    np.divide(rate, tcu, out=rate)
-    np.maximum(rate, low, out=rate)
-    np.minimum(rate, high, out=rate)
-    np.multiply(rate, dt, out=scratch)
-    np.add(now, scratch, out=after)
-    np.maximum(after[1], 0.0, out=after[1])
-
-
 def _lag(start: float, command: float, steps: int, time_constant: float, limit: float,
          dt: float, wrap: bool) -> tuple[list[float], list[float]]:
     """One first-order response to a constant command in Python floats, the arithmetic
-    of :func:`_step` (the course error wrapped with ``wrap``, the speed kept >= 0
-    without): the ``steps + 1`` values and the ``steps`` rates. A value that no longer
-    changes is a fixed point of the step and is repeated."""
+    of :func:`_returns_together` (the course error wrapped with ``wrap``, the speed kept
+    >= 0 without): the ``steps + 1`` values and the ``steps`` rates. A value that no
+    longer changes is a fixed point of the step and is repeated."""
     pi, two_pi = np.pi, 2.0 * np.pi
     values, rates = [start], []
     x = start
@@ -255,27 +227,53 @@ def _held(settings: PlannerSettings, start: OwnStart, held: FloatArray,
     return state, position, rate
 
 
+_CLEAR_BLOCK = 30
+"""Prediction steps tested at a time for the return (the behaviours that return in a
+block are not tested in the next)."""
+
+
 def _clear_steps(route: Route, settings: PlannerSettings, route_speed: float,
                  position: FloatArray, nominal: BoolArray, target_position: FloatArray,
                  target_velocity: FloatArray, release_distance: FloatArray,
                  astern: BoolArray) -> IntArray:
     """``(B,)`` every behaviour's first step of the return to the route (T+1: never;
     0 for the nominal one) on its held motion ``position`` ``(T+1, 2, B)`` m: the first
-    step at which every engaged target is past and clear (:func:`simulate`)."""
+    step at which every engaged target is past and clear (:func:`simulate`), tested
+    for every behaviour and target over ``_CLEAR_BLOCK`` steps at a time."""
     steps = settings.steps
-    n_k = target_position.shape[0]
     n_b = position.shape[2]
-    if n_k == 0 or nominal.all():
+    clear_step = np.where(nominal, 0, steps + 1).astype(np.int64)
+    if target_position.shape[0] == 0:
         return np.zeros(n_b, dtype=np.int64)
-    north, east = position[:steps, 0], position[:steps, 1]  # (T, B)
+    pending = np.flatnonzero(~nominal)
+    for lo in range(0, steps, _CLEAR_BLOCK):
+        if pending.size == 0:
+            break
+        hi = min(lo + _CLEAR_BLOCK, steps)
+        now = _clear_now(route, settings, route_speed, position[lo:hi][:, :, pending],
+                         target_position[:, lo:hi], target_velocity, release_distance,
+                         astern)
+        hit = now.any(axis=0)
+        clear_step[pending[hit]] = lo + np.argmax(now[:, hit], axis=0)
+        pending = pending[~hit]
+    return clear_step
+
+
+def _clear_now(route: Route, settings: PlannerSettings, route_speed: float,
+               position: FloatArray, target_position: FloatArray,
+               target_velocity: FloatArray, release_distance: FloatArray,
+               astern: BoolArray) -> BoolArray:
+    """``(N, B)``: every engaged target past and clear of the behaviours at positions
+    ``(N, 2, B)`` m (targets at ``(K, N, 2)``)."""
+    north, east = position[:, 0], position[:, 1]  # (N, B)
     los = route.los_course_ne(north, east, settings.lookahead, settings.max_intercept)
-    tn = target_position[:, :steps, 0].T[:, None, :]  # (T, 1, K)
-    te = target_position[:, :steps, 1].T[:, None, :]
+    tn = target_position[..., 0].T[:, None, :]  # (N, 1, K)
+    te = target_position[..., 1].T[:, None, :]
     vn, ve = target_velocity[:, 0], target_velocity[:, 1]
     release2 = release_distance ** 2
     # past and clear: beyond the release distance, and the range would keep opening
     # if own ship resumed the route now
-    dn = tn - north[..., None]  # (T, B, K)
+    dn = tn - north[..., None]  # (N, B, K)
     de = te - east[..., None]
     wn = vn - (route_speed * np.cos(los))[..., None]
     we = ve - (route_speed * np.sin(los))[..., None]
@@ -290,11 +288,8 @@ def _clear_steps(route: Route, settings: PlannerSettings, route_speed: float,
         t_cpa = np.maximum(-dot / w2, 0.0)
         cn, ce = dn + wn * t_cpa, de + we * t_cpa
         ok[..., a] |= (cn * vn[a] + ce * ve[a] > 0.0) & (cn * cn + ce * ce > release2[a])
-    now: BoolArray = np.all(ok, axis=2)  # (T, B)
-    first = np.argmax(now, axis=0)
-    clear_step = np.where(now[first, np.arange(n_b)], first, steps + 1).astype(np.int64)
-    clear_step[nominal] = 0
-    return clear_step
+    now: BoolArray = np.all(ok, axis=2)
+    return now
 
 
 def _returns(route: Route, settings: PlannerSettings, route_speed: float, state: FloatArray,
@@ -428,46 +423,84 @@ def _returns_together(route: Route, settings: PlannerSettings, route_speed: floa
                       slow: FloatArray, floors: FloatArray, binding: BoolArray) -> None:
     """:func:`_returns` of the behaviours ``rows`` stepped together with numpy from the
     first return on, those that return later held until theirs (to the last bit the
-    held motion)."""
+    held motion): the arithmetic of the step-at-a-time prediction, each numpy call
+    into a preallocated array."""
     dt, steps = settings.time_step, settings.steps
-    first = clear_step[rows]
-    n0 = int(first.min())
-    response = _response(settings)
-    bind = binding[rows]
-    any_bind = bool(bind.any())
-    n_r = rows.size
-    ret_state = np.empty((steps + 1, 2, n_r))
-    ret_pos = np.empty((steps + 1, 2, n_r))
-    ret_rate = np.empty((steps + 1, 2, n_r))
-    ret_state[n0] = state[n0][:, rows]
-    ret_pos[n0] = position[n0][:, rows]
-    waiting = np.arange(steps)[:, None] < first[None, :]  # (T, R): still held
-    command = np.empty((steps, 2, n_r))
-    command[:, 1] = np.where(waiting, slow[rows][None, :], route_speed)
-    held_r = held[rows]
-    move = np.empty((2, n_r))
-    scratch = np.empty((2, n_r))
-    cos_move, sin_move = move
+    tc, tu = settings.course_time_constant, settings.speed_time_constant
+    r_max, a_max = settings.turn_rate, settings.acceleration
     lookahead, intercept = settings.lookahead, settings.max_intercept
-    last = int(first.max())
-    raise_floors = _floor_raiser(floors, bind) if any_bind else None
+    first = clear_step[rows]
+    n0, last = int(first.min()), int(first.max())
+    bind = binding[rows]
+    raise_floors = _floor_raiser(floors, bind) if bool(bind.any()) else None
+    n_r = rows.size
+    chi, u = np.empty((steps + 1, n_r)), np.empty((steps + 1, n_r))
+    north, east = np.empty((steps + 1, n_r)), np.empty((steps + 1, n_r))
+    r = np.empty((steps + 1, n_r))
+    chi[n0], u[n0] = state[n0, 0, rows], state[n0, 1, rows]
+    north[n0], east[n0] = position[n0, 0, rows], position[n0, 1, rows]
+    waiting = np.arange(steps)[:, None] < first[None, :]  # (T, R): still held
+    u_cmd = np.where(waiting, slow[rows][None, :], route_speed)
+    held_r = held[rows]
+    cmd, work, du = np.empty(n_r), np.empty(n_r), np.empty(n_r)
+    one_leg = route.n_legs == 1
+    d0, d1 = route.leg_direction(0)
+    s0, s1 = route.leg_start(0)
+    leg_course = route.courses[0]
+    pi, two_pi = np.pi, 2.0 * np.pi
+    sub, add, mul, div = np.subtract, np.add, np.multiply, np.divide
+    high, low = np.minimum, np.maximum
     for n in range(n0, steps):
-        here, cmd, after = ret_pos[n], command[n], ret_state[n + 1]
-        course = cmd[0]
-        route.los_course_ne(here[0], here[1], lookahead, intercept, out=course)
+        chi_n, u_n, north_n, east_n = chi[n], u[n], north[n], east[n]
+        chi_1, u_1, r_n = chi[n + 1], u[n + 1], r[n]
+        # the line of sight (Route.los_course)
+        if one_leg:
+            sub(east_n, s1, out=cmd)
+            mul(d0, cmd, out=cmd)
+            sub(north_n, s0, out=work)
+            mul(d1, work, out=work)
+            sub(cmd, work, out=cmd)
+            div(cmd, lookahead, out=cmd)
+            np.arctan(cmd, out=cmd)
+            low(cmd, -intercept, out=cmd)
+            high(cmd, intercept, out=cmd)
+            sub(leg_course, cmd, out=cmd)
+        else:
+            route.los_course_ne(north_n, east_n, lookahead, intercept, out=cmd)
         if n < last:
-            np.copyto(course, held_r, where=waiting[n])
+            np.copyto(cmd, held_r, where=waiting[n])
         if raise_floors is not None:
-            raise_floors(course)
-        _step(cmd, ret_state[n], ret_rate[n], after, response, dt, scratch)
-        np.cos(after[0], out=cos_move)
-        np.sin(after[0], out=sin_move)
-        np.multiply(after[1], move, out=move)
-        np.multiply(move, dt, out=move)
-        np.add(here, move, out=ret_pos[n + 1])
-    state[n0 + 1:, :, rows] = ret_state[n0 + 1:]
-    position[n0 + 1:, :, rows] = ret_pos[n0 + 1:]
-    rate[n0:steps, rows] = ret_rate[n0:steps, 0]
+            raise_floors(cmd)
+        # the response: course error wrapped, rate and acceleration limited
+        sub(cmd, chi_n, out=r_n)
+        add(r_n, pi, out=r_n)
+        np.remainder(r_n, two_pi, out=r_n)
+        sub(r_n, pi, out=r_n)
+        div(r_n, tc, out=r_n)
+        low(r_n, -r_max, out=r_n)
+        high(r_n, r_max, out=r_n)
+        mul(r_n, dt, out=work)
+        add(chi_n, work, out=chi_1)
+        sub(u_cmd[n], u_n, out=du)
+        div(du, tu, out=du)
+        low(du, -a_max, out=du)
+        high(du, a_max, out=du)
+        mul(du, dt, out=du)
+        add(u_n, du, out=u_1)
+        low(u_1, 0.0, out=u_1)
+        np.cos(chi_1, out=work)
+        mul(u_1, work, out=work)
+        mul(work, dt, out=work)
+        add(north_n, work, out=north[n + 1])
+        np.sin(chi_1, out=work)
+        mul(u_1, work, out=work)
+        mul(work, dt, out=work)
+        add(east_n, work, out=east[n + 1])
+    state[n0 + 1:, 0, rows] = chi[n0 + 1:]
+    state[n0 + 1:, 1, rows] = u[n0 + 1:]
+    position[n0 + 1:, 0, rows] = north[n0 + 1:]
+    position[n0 + 1:, 1, rows] = east[n0 + 1:]
+    rate[n0:steps, rows] = r[n0:steps]
 
 
 def _simulate_stepwise(route: Route, settings: PlannerSettings, start: OwnStart,
