@@ -148,6 +148,14 @@ class ObstacleField:
         pairs = self._seg_tree.query(boxes)
         return pairs[0], pairs[1]
 
+    def segments_in_box(self, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+        """Indices of the buffered segments whose bounding boxes meet the box
+        ``[low, high]`` (``[north, east]`` m)."""
+        if len(self.seg_start) == 0:
+            return np.zeros(0, dtype=np.int64)
+        return np.asarray(self._seg_tree.query(shapely.box(low[0], low[1], high[0],
+                                                           high[1])), dtype=np.int64)
+
     def part_containing(self, points: np.ndarray) -> np.ndarray:
         """Index of the buffered part holding each point (``(n, 2)`` m), -1 in water."""
         out = np.full(len(points), -1, dtype=int)

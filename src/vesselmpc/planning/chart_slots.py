@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from vesselmpc.charts.field import ObstacleField
-from vesselmpc.charts.halfplanes import fill_slots
+from vesselmpc.charts.halfplanes import fill_slots, load_kernel
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.control.controller import TargetPlanner
 from vesselmpc.control.ocp import OcpDescription
@@ -55,6 +55,7 @@ class ChartSlots:
         self._plan_time = 0.0
         self.escape_steps = 0
         self.escape_stages = 0
+        load_kernel()
 
     def update(self, t: float, x: FloatArray, targets: Sequence[TargetTrack]) -> object:
         return self.targets.update(t, x, targets)
