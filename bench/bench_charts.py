@@ -32,6 +32,7 @@ from vesselmpc.charts import (
     fill_slots,
     read_geojson,
 )
+from vesselmpc.charts.halfplanes import load_kernel
 from vesselmpc.paths import resolve_chart
 
 N, TS, SPEED, SLOTS, SAFETY = 30, 5.0, 5.0, 4, 20.0
@@ -111,6 +112,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=300, help="control steps per case")
     parser.add_argument("--reach", type=float, default=500.0, help="reach of the slots, m")
     args = parser.parse_args(argv)
+    load_kernel()  # the compiled pass, as ChartSlots does when a controller is built
     rng = np.random.default_rng(15)
     near = _islands(rng, 100, -AREA / 2, AREA / 2, 120.0)
     cases = {
