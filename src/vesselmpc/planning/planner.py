@@ -357,12 +357,10 @@ class ScenarioPlanner:
         floors = self._floors(start, rows, engaged)
         astern = self._pass_astern(engaged)[idx]
         which = np.arange(self.offsets.size) if behaviours is None else behaviours
-        if exempt:
-            which = np.append(which, self.nominal_index)
         free = None
         if exempt:
-            free = np.zeros(which.size, dtype=bool)
-            free[-1] = True
+            which = np.append(which, self.nominal_index)
+            free = np.arange(which.size) == which.size - 1
         return simulate(self.route, self.settings, start, self.route_speed,
                         self.offsets[which], self.factors[which], self._nominal[which], hold,
                         tpos, tvel, rel_d, floors=floors, floor_exempt=free,
@@ -621,10 +619,11 @@ class _GeometryMemo:
     """The geometry (:meth:`ScenarioPlanner._geometry`, given as ``compute``) of
     predicted paths against one step's target predictions, computed once per distinct
     path: behaviours whose paths are the same to the last bit (those that return to
-    the route at once, every one without an engaged target) and the paths a second
-    prediction of the step (after a label change) shares with the first take the
-    rows computed before. Each behaviour's geometry depends on its own path only, so
-    the result is the same as computing every row."""
+    the route at once, every one without an engaged target) and the paths a later
+    prediction of the step shares with an earlier one (the nominal behaviour predicted
+    alone, then with every behaviour) take the rows computed before. Each behaviour's
+    geometry depends on its own path only, so the result is the same as computing
+    every row."""
 
     def __init__(self, compute: Callable[[Prediction], costs.Geometry]) -> None:
         self._compute = compute
