@@ -399,3 +399,39 @@ def test_a_give_way_target_engaged_during_a_port_alteration_is_decided_again() -
     d = p.plan(10.0, turned, np.array([ahead, row(270.0, U, 450.0)]))
     assert d.situations["T2"] == "crossing_give_way"
     assert d.course_offset > 0.0 and "[held]" not in d.reason
+
+
+def test_a_far_fast_closing_target_in_the_conflict_is_engaged_at_any_range() -> None:
+    """The action range holds a target back only when it would be engaged alone: a
+    head-on ship closing at 2.3 times own speed is 6.9 km away (beyond action_range,
+    4.5 km) while its pass is 600 s away, inside group_tcpa, so it is engaged with the
+    crossing give-way target that is engaged now, and the first alteration is made for
+    both (random_200 run 99: decided for the crossing target alone, 30 deg to port,
+    the head-on ships 4.8 and 7.1 km ahead left out of it)."""
+    crossing, head_on = row(270.0, U, 575.0), row(180.0, 1.3 * U, 600.0)
+    assert math.hypot(head_on[0], head_on[1]) > PlannerSettings().action_range
+    d = planner(2).plan(0.0, OWN, np.array([crossing, head_on]))
+    assert d.situations == {"T1": "crossing_give_way", "T2": "head_on"}
+    assert d.course_offset >= math.radians(30.0) - 1e-9
+    # alone, the same ship at that range is not engaged (the action range)
+    alone = planner(1).plan(0.0, OWN, np.array([head_on]))
+    assert alone.situations == {"T1": "safe"} and not alone.manoeuvring
+
+
+def test_the_conflict_of_random_200_run_99_is_decided_once_to_starboard() -> None:
+    """Run 99 at the first decision (ellipses 96 x 13.5 m): a crossing give-way target
+    on the starboard beam at 1.1 times own speed and two head-on ships 4.8 and 7.1 km
+    ahead. All three are engaged together, the alteration is to starboard and at least
+    the give-way minimum (rules 14, 15, 16)."""
+    def course(vn: float, ve: float) -> float:
+        return math.atan2(ve, vn)
+    rows = np.array([[95.0, 1718.0, 4.82, -2.93, course(4.82, -2.93)],
+                     [4806.0, -263.0, -3.2, 0.46, course(-3.2, 0.46)],
+                     [7079.0, 83.0, -6.44, -0.14, course(-6.44, -0.14)]])
+    p = ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
+                        [PlannerTarget(f"T{i + 1}", semi_major=96.0, semi_minor=13.5)
+                         for i in range(3)], own_axes=(96.0, 13.5))
+    d = p.plan(0.0, OWN, rows)
+    assert d.situations == {"T1": "crossing_give_way", "T2": "head_on", "T3": "head_on"}
+    assert d.engaged == ("T1", "T2", "T3")
+    assert d.course_offset >= math.radians(30.0) - 1e-9

@@ -130,3 +130,25 @@ def test_stand_on_keeps_course_and_speed_while_the_give_way_ship_has_room() -> N
     assert np.min(dev[on_port]) > -5.0
     # (the return to the route is asserted for the give-way cases above; in this case
     # with circles the stand-on ship runs alongside the target for long: docs/planning.md)
+
+
+def test_the_nmpc_follows_a_stand_on_alteration_to_starboard_and_never_turns_to_port() -> None:
+    """random_200 run 63 (ellipses): a stand-on ship acts for a vessel crossing from
+    port (rule 17(a)(ii), 30 deg to starboard at 1074 m). The NMPC's iterate starts from
+    the new plan (``controller.restart_on_plan``): before, one Gauss-Newton step per
+    sample kept the old plan's side of the target's domain, the ship swung 75 deg to
+    port astern of the target while it was still on the port side (rule 17(c)) and
+    passed at 135 m."""
+    spec = load_campaign_spec("random_200")
+    run = spec.generate(63, 1)[0]
+    assert run.scenario.scenario.name == "random_200-00063"
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    target = s["targets"][0]
+    assert target["label"] == "crossing_stand_on"
+    assert target["first_alteration"]["side"] == "starboard"
+    assert s["port_turns_17c"] == 0
+    assert s["min_distance_m"] > 200.0
+    back = back_on_route_after_last_cpa(rec)
+    assert back is not None and back <= 600.0

@@ -97,6 +97,15 @@ class SolveSchedule(Strict):
             the chunk that crosses the budget, or earlier once its plan keeps the
             domains; the best plan found is used and the step is counted
             (``rescue_timeouts``) when the budget ran out first.
+        restart_on_plan: a new decision of the COLREGs planner (planned mode:
+            :meth:`NMPCController.restart_from_reference`) restarts the iterate from
+            the planned manoeuvre, with ``warmup_iterations`` solver calls. One
+            Gauss-Newton step per sample is exact only near the previous plan; the
+            hard domain rows, linearised about the old plan, kept its side of a
+            target: in random_200 run 63 the plan altered 30 deg to starboard for a
+            stand-on target crossing from port, the iterate went on passing astern of
+            it and the ship turned 75 deg to port (rule 17(c)). False: the pure
+            real-time iteration (no effect without a planner).
         rescue_max_iterations: the rescue's SQP iterations in one step, at most.
         rescue_chunk_iterations: SQP iterations per rescue call (0: one call of the
             rescue solver's own limit, 30, so that the budget cannot stop it: the
@@ -112,6 +121,7 @@ class SolveSchedule(Strict):
     rescue_max_iterations: Annotated[int, Field(ge=1, le=500)] = 30
     rescue_chunk_iterations: Annotated[int, Field(ge=0, le=30)] = 0
     max_shooting_gap: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
+    restart_on_plan: bool = True
 
 
 @dataclass
@@ -232,6 +242,7 @@ class NMPCController:
         self._plan_age = 0
         self._last_tau: FloatArray | None = None
         self._started = False
+        self._restart = False  # the next step starts from the reference (a new plan)
         self.failures = 0
         self.last_resort_steps = 0
         self.boxed_in_steps = 0
@@ -325,10 +336,18 @@ class NMPCController:
         b_hat = self._observe(t, state)
         params = self.stage_parameters(t, state, b_hat)
         state = self._with_delivered_force(t, state)
-        solution = self._call(self.backend.solve, state, params)
-        calls = 1
         plan = self.schedule
-        planned = plan.warmup_iterations if not self._started else plan.iterations_per_step
+        restart = self._restart and plan.restart_on_plan and self._started
+        self._restart = False
+        solution = None
+        if restart:
+            solution = self._from_reference(t, state, params)
+        if solution is None:
+            restart = False
+            solution = self._call(self.backend.solve, state, params)
+        calls = 1
+        planned = (plan.warmup_iterations if not self._started or restart
+                   else plan.iterations_per_step)
         while solution.success and calls < max(planned, plan.max_iterations_per_step):
             # beyond the planned calls, iterate only while the plan violates a domain
             # or is far from its own dynamics (a poor linearisation)
@@ -382,6 +401,30 @@ class NMPCController:
                            rescued=rescued, last_resort=last_resort, boxed_in=boxed_in,
                            qp_failures=self.qp_failures - qp_before,
                            rescue_timeout=self.rescue_timeouts > timeouts)
+
+    def restart_from_reference(self) -> None:
+        """The reference has changed to a new manoeuvre (the COLREGs planner's new
+        decision): the next step starts its iterate from it
+        (``schedule.restart_on_plan``)."""
+        self._restart = True
+
+    def _from_reference(self, t: float, state: FloatArray,
+                        params: FloatArray) -> SolveResult | None:
+        """One solver call from the reference over the horizon as the iterate (the
+        states at the stage times, the heading continuous with ``state``, the
+        reference inputs within the bounds); None when the solver's state is not the
+        ship's (a lagged model) or the warm start fails."""
+        if state.size != N_STATES:
+            return None
+        times = t + self._offsets
+        X = np.array(self.reference.states(times), dtype=float)
+        X[:, _PSI] += _TWO_PI * round((float(state[_PSI]) - float(X[0, _PSI])) / _TWO_PI)
+        U = np.clip(self.reference.inputs(times[:-1]), self._lower, self._upper)
+        try:
+            self.backend.warm_start(state, X, U)
+        except Exception:  # the step then starts from the previous plan as usual
+            return None
+        return self._call(self.backend.solve_again, state, params)
 
     def _gapped(self, solution: SolveResult, params: FloatArray) -> bool:
         """True when the plan's largest multiple-shooting gap in position exceeds

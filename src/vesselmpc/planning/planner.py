@@ -343,16 +343,19 @@ class ScenarioPlanner:
         return select(both, slice(0, n_b)), select(both, slice(n_b, n_b + 1))
 
     def _at_risk(self, k: int, rows: FloatArray, here: FloatArray, own_v: FloatArray,
-                 nominal: costs.Geometry, t_rel: FloatArray, tcpa_limit: float) -> bool:
+                 nominal: costs.Geometry, t_rel: FloatArray, tcpa_limit: float,
+                 range_limit: float | None = None) -> bool:
         """Target ``k`` is a risk of collision to act on: its pass on the nominal
         behaviour comes inside the preferred distance within ``tcpa_limit`` s, it is
-        within the action range and the range is closing."""
+        within ``range_limit`` m (default: the action range) and the range is
+        closing."""
         s = self.settings
+        limit = s.action_range if range_limit is None else range_limit
         rel = rows[k, 0:2] - here
         i_cpa = int(nominal.cpa_index[0, k])
         contact = float(nominal.contact[0, k, i_cpa])
         return bool(float(nominal.min_distance[0, k]) < contact + s.pass_margin
-                    and t_rel[i_cpa] <= tcpa_limit and float(np.hypot(*rel)) <= s.action_range
+                    and t_rel[i_cpa] <= tcpa_limit and float(np.hypot(*rel)) <= limit
                     and float(rel @ (rows[k, 2:4] - own_v)) <= 0.0)
 
     def _update_labels(self, t: float, own_state: FloatArray, start: OwnStart,
@@ -385,10 +388,15 @@ class ScenarioPlanner:
         # target is engaged, or becomes engaged now, the others whose pass comes
         # inside the preferred distance within group_tcpa are engaged with it, so
         # the manoeuvre made now is chosen for them too
+        # inside the action window (TCPA and range) a target is engaged alone; a
+        # grouped one needs only its pass within group_tcpa, at any range: a head-on
+        # ship closing at twice own speed is 6-7 km away 10 minutes before its pass,
+        # and a decision made now without it (the route's way back, the side chosen)
+        # runs into it (random_200 runs 6 and 99: a first alteration to port for the
+        # target engaged, the head-on ship 4.8-6.6 km ahead left out)
         grouped = bool(engaged_before) or any(
             self._at_risk(k, rows, here, own_v, nominal, t_rel, s.action_tcpa)
             for k, lab in enumerate(self._labels) if lab.situation is Situation.SAFE)
-        limit = max(s.action_tcpa, s.group_tcpa) if grouped else s.action_tcpa
         for k, lab in enumerate(self._labels):
             rel = rows[k, 0:2] - here
             rng = float(np.hypot(*rel))
@@ -397,7 +405,9 @@ class ScenarioPlanner:
             bearing = wrap_angle(math.atan2(rel[1], rel[0]) - heading)
             i_cpa = int(nominal.cpa_index[0, k])
             contact = float(nominal.contact[0, k, i_cpa])
-            at_risk = self._at_risk(k, rows, here, own_v, nominal, t_rel, limit)
+            at_risk = self._at_risk(k, rows, here, own_v, nominal, t_rel, s.action_tcpa) or (
+                grouped and self._at_risk(k, rows, here, own_v, nominal, t_rel,
+                                          max(s.action_tcpa, s.group_tcpa), math.inf))
             if lab.situation is Situation.SAFE:
                 if at_risk:
                     alpha = wrap_angle(math.atan2(rel[1], rel[0]) + math.pi - float(rows[k, 4]))
