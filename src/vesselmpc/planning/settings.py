@@ -85,8 +85,9 @@ class PlannerSettings:
         action_range: ... and it is within this range, m.
         group_tcpa: while a target is engaged (or becomes engaged), every other
             target whose pass comes inside the preferred distance within this time
-            (and within ``action_range``) is engaged with it: one decision for the
-            whole conflict, not one per target as each crosses ``action_tcpa``, s.
+            (at any range: ``action_range`` holds back only a target engaged alone)
+            is engaged with it: one decision for the whole conflict, not one per
+            target as each crosses ``action_tcpa``, s.
         pass_margin: preferred passing distance = domain contact distance plus this, m.
         min_give_way_offset: smallest first course offset while a crossing give-way or
             an overtaken target is engaged (readily apparent, rules 8(b), 16), rad.

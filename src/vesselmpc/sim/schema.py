@@ -408,8 +408,9 @@ class PlannerConfig(Strict):
     ``speed_factors`` simulated over ``horizon`` s against all targets; a target is
     acted on once its pass on the route comes inside the domain contact distance plus
     ``pass_margin`` (m) within ``action_tcpa`` s and ``action_range`` m; while one is,
-    every target whose pass does so within ``group_tcpa`` s is engaged with it. Course
-    alterations are at least ``min_give_way_offset_deg`` (crossing give-way, overtaking) and
+    every target whose pass does so within ``group_tcpa`` s (at any range) is engaged
+    with it. Course alterations are at least ``min_give_way_offset_deg`` (crossing
+    give-way, overtaking) and
     ``min_head_on_offset_deg`` (head-on); a stand-on ship acts only when the pass is
     ``stand_on_action_tcpa`` s away and the target within ``stand_on_action_range`` m
     (or the pass half that time away) (rule 17(a)(ii)/(b)). ``turn_rate_deg_s``,
