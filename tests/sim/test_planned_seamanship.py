@@ -152,3 +152,26 @@ def test_the_nmpc_follows_a_stand_on_alteration_to_starboard_and_never_turns_to_
     assert s["min_distance_m"] > 200.0
     back = back_on_route_after_last_cpa(rec)
     assert back is not None and back <= 600.0
+
+
+def test_stand_on_labels_are_held_until_past_and_clear_without_flicker() -> None:
+    """random_200 run 155 (ellipses): three vessels crossing from port, own ship the
+    stand-on vessel to all. A label is not released while the path own ship will take
+    (the nominal behaviour, with the other targets' rule-17(c) floors) passes the
+    target inside the preferred distance: that is the test that engages it. Before,
+    the release looked only at the route resumed without floors, T2 was released and
+    engaged again six times, every new label took the altered heading as its floor
+    and the turn back towards the route counted as a rule-17(c) port turn; the ship
+    ended 2.4 km off its route and never back."""
+    spec = load_campaign_spec("random_200")
+    run = spec.generate(155, 1)[0]
+    assert run.scenario.scenario.name == "random_200-00155"
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    for target in s["targets"]:
+        engaged = [lab for _, lab in target["labels"] if lab != "safe"]
+        assert engaged == ["crossing_stand_on"], target["labels"]
+    assert s["port_turns_17c"] == 0
+    back = back_on_route_after_last_cpa(rec)
+    assert back is not None and back <= 600.0

@@ -450,6 +450,12 @@ class ScenarioPlanner:
             i_again = int(resumed.cpa_index[0, k])
             again = (float(resumed.min_distance[0, k])
                      < float(resumed.contact[0, k, i_again]) + s.pass_margin and i_again > 0)
+            # ... nor while the path own ship will take, the nominal behaviour with the
+            # other targets' floors, would: that is the test that engages a target
+            # (random_200 run 155: a stand-on label released on the resumed route,
+            # engaged again on the nominal path one step later, six times over, each
+            # time with a new rule-17(c) floor)
+            again |= float(nominal.min_distance[0, k]) < contact + s.pass_margin and i_cpa > 0
             # a stand-on target that passes wide whether own ship holds its present
             # course or resumes the route now (predicted without the floor) brings no
             # risk of collision: rule 17 (and its 17(c) floor) no longer applies
