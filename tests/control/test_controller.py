@@ -123,6 +123,9 @@ class CountingBackend:
         self.calls += 1
         return self.inner.solve_again(x0, params)
 
+    def warm_start(self, x0, X, U) -> None:
+        self.inner.warm_start(x0, X, U)
+
     def reset(self) -> None:
         self.inner.reset()
 
@@ -163,3 +166,41 @@ def test_extra_iterations_while_the_plan_is_far_from_its_dynamics(gap: float) ->
         assert counting.calls > 1
         assert (_position_gap(step.solution) <= gap
                 or counting.calls == schedule.max_iterations_per_step)
+
+
+@pytest.mark.parametrize("restart", [True, False])
+def test_a_new_plan_restarts_the_iterate_from_the_reference(restart: bool) -> None:
+    """The planner's new decision (``restart_from_reference``): the next step starts its
+    iterate from the new reference and makes ``warmup_iterations`` solver calls, so its
+    plan is near its dynamics and follows the new reference, not the old plan;
+    ``restart_on_plan = False`` keeps the one real-time iteration."""
+    counting = CountingBackend(make_backend("acados", DESC))
+    schedule = SolveSchedule(warmup_iterations=10, restart_on_plan=restart)
+    ctl = NMPCController(DESC, counting, reference(), schedule=schedule)
+    x = np.array([0.0, 0.0, np.pi / 4, 5.0, 0.0, 0.0])
+    plant = FastFunction(VesselModel(SPEC).fine_grid_integrator(0.1, 50))
+    for k in range(4):
+        step = ctl.step(5.0 * k, x)
+        x = plant(x, np.tile(step.tau[:, None], (1, 50)), np.zeros((10, 50)))[:, -1]
+    # a new plan: from where the ship is, 90 deg to port (the planner's reference
+    # starts at the ship's position)
+    ctl.reference = VirtualVessel(SPEC, [x[0], x[1], -np.pi / 4, 5.0, 0.0, 0.0],
+                                  [120e3, 0.0], duration=600)
+    ctl.restart_from_reference()
+    counting.calls = 0
+    step = ctl.step(20.0, x)
+    assert step.solution.success
+    if restart:
+        assert counting.calls == schedule.warmup_iterations
+        assert _position_gap(step.solution) < 1.0
+    else:
+        assert counting.calls == 1
+        assert _position_gap(step.solution) > 5.0  # measured 61 m
+    # with the restart the plan ends on the new heading (-45 deg; measured -45), without
+    # it 33 deg short of it (-12)
+    error = abs(float(np.angle(np.exp(1j * (step.solution.X[-1, 2] + np.pi / 4)))))
+    assert (error < np.radians(5.0)) == restart
+    # the restart is for one step only
+    counting.calls = 0
+    ctl.step(25.0, x)
+    assert counting.calls <= schedule.max_iterations_per_step
