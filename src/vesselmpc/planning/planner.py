@@ -173,7 +173,7 @@ class ScenarioPlanner:
         # labels); the nominal behaviour itself when no floor binds
         resumed_geo = nominal_geo if resumed is None else self._geometry(resumed, scen, rows)
         changed = self._update_labels(t, own_state, start, rows, nominal_geo, pred.t, hold,
-                                      resumed_geo)
+                                      resumed_geo, scen, release)
         if changed:  # the return-to-route rule depends on the engaged targets
             pred, _ = self._simulate(start, hold, scen, rows, release)
             geo = self._geometry(pred, scen, rows)
@@ -342,6 +342,25 @@ class ScenarioPlanner:
                         pass_astern=astern)
         return select(both, slice(0, n_b)), select(both, slice(n_b, n_b + 1))
 
+    def _nominal_without_floor(self, k: int, start: OwnStart, hold: float,
+                               scen: TargetScenarios, rows: FloatArray, release: FloatArray,
+                               engaged: list[int]) -> costs.Geometry | None:
+        """The geometry of the nominal behaviour with the rule-17(c) floors of the
+        ``engaged`` targets other than ``k`` (None when none of them binds: then it is
+        the route resumed without floors)."""
+        floors = self._floors(start, rows, engaged)
+        if k in engaged:
+            floors[engaged.index(k)] = math.nan
+        if not np.isfinite(floors).any():
+            return None
+        hyp, idx = _hypotheses(scen, engaged)
+        n = slice(self.nominal_index, self.nominal_index + 1)
+        pred = simulate(self.route, self.settings, start, self.route_speed, self.offsets[n],
+                        self.factors[n], self._nominal[n], hold, scen.position[hyp],
+                        rows[scen.owner[hyp], 2:4], release[scen.owner[hyp]],
+                        floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx])
+        return self._geometry(pred, scen, rows)
+
     def _at_risk(self, k: int, rows: FloatArray, here: FloatArray, own_v: FloatArray,
                  nominal: costs.Geometry, t_rel: FloatArray, tcpa_limit: float,
                  range_limit: float | None = None) -> bool:
@@ -360,7 +379,8 @@ class ScenarioPlanner:
 
     def _update_labels(self, t: float, own_state: FloatArray, start: OwnStart,
                        rows: FloatArray, nominal: costs.Geometry, t_rel: FloatArray,
-                       route_course: float, resumed: costs.Geometry) -> bool:
+                       route_course: float, resumed: costs.Geometry,
+                       scen: TargetScenarios, release: FloatArray) -> bool:
         """Engage, hold and release the situation labels; True when the set changed.
 
         A target engaged while own ship is manoeuvring for another, or turning back
@@ -450,12 +470,22 @@ class ScenarioPlanner:
             i_again = int(resumed.cpa_index[0, k])
             again = (float(resumed.min_distance[0, k])
                      < float(resumed.contact[0, k, i_again]) + s.pass_margin and i_again > 0)
-            # ... nor while the path own ship will take, the nominal behaviour with the
-            # other targets' floors, would: that is the test that engages a target
-            # (random_200 run 155: a stand-on label released on the resumed route,
-            # engaged again on the nominal path one step later, six times over, each
-            # time with a new rule-17(c) floor)
-            again |= float(nominal.min_distance[0, k]) < contact + s.pass_margin and i_cpa > 0
+            std = opening and rng >= s.release_range and behind
+            floor_off = (lab.situation.stand_on and k in engaged_before
+                         and bool(released[engaged_before.index(k)]))
+            if (std or floor_off) and not again:
+                # ... nor while the path own ship will take once the label is gone, the
+                # nominal behaviour with the other targets' rule-17(c) floors, would:
+                # that is the test that engages a target (random_200 run 155: a
+                # stand-on label released on the route resumed without floors, engaged
+                # again on the nominal path one step later, six times over, each time
+                # with a new floor)
+                others = self._nominal_without_floor(k, start, route_course, scen, rows,
+                                                     release, engaged_before)
+                if others is not None:
+                    i_o = int(others.cpa_index[0, k])
+                    again = (float(others.min_distance[0, k])
+                             < float(others.contact[0, k, i_o]) + s.pass_margin and i_o > 0)
             # a stand-on target that passes wide whether own ship holds its present
             # course or resumes the route now (predicted without the floor) brings no
             # risk of collision: rule 17 (and its 17(c) floor) no longer applies
@@ -469,10 +499,8 @@ class ScenarioPlanner:
             # resuming the route would not bring inside the preferred distance: its
             # label ends with the floor (a faster ship that has overtaken is past and
             # clear ahead long before the 1500 m of a target not abaft the beam)
-            floor_clear = (lab.situation.stand_on and not again and k in engaged_before
-                           and bool(released[engaged_before.index(k)]))
-            if (opening and rng >= s.release_range and behind and not again) \
-                    or clear_anyway or floor_clear:
+            floor_clear = floor_off and not again
+            if (std and not again) or clear_anyway or floor_clear:
                 lab.situation = Situation.SAFE
                 lab.stand_on_free = False
                 lab.floor = math.nan
