@@ -175,3 +175,20 @@ def test_stand_on_labels_are_held_until_past_and_clear_without_flicker() -> None
     assert s["port_turns_17c"] == 0
     back = back_on_route_after_last_cpa(rec)
     assert back is not None and back <= 600.0
+
+
+def test_a_stand_on_label_is_released_when_the_way_back_without_its_own_floor_is_clear() -> None:
+    """Imazu case 17 with circles: overtaking, a give-way crossing from starboard and a
+    vessel crossing from the port beam at own speed (stand-on). The release hysteresis
+    looks at the path own ship takes once the label is gone (the other targets'
+    floors, not this target's own): with its own floor the nominal path ran alongside
+    her, the label held for good and the ship never came back to its route."""
+    spec = load_campaign_spec("imazu_22")
+    case = next(g for g in spec.generate() if "Imazu case 17:" in
+                g.scenario.scenario.description and g.domain == "circle")
+    rec = run_scenario(case.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    assert s["port_turns_17c"] == 0
+    back = back_on_route_after_last_cpa(rec)
+    assert back is not None and back <= 600.0
