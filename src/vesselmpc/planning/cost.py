@@ -27,8 +27,9 @@ BoolArray = NDArray[np.bool_]
 
 _RIGHT_ANGLE = 0.5 * np.pi
 
-ContactFunction = Callable[[FloatArray, FloatArray, FloatArray], FloatArray]
-"""``(rel (B,K,T,2), own course (B,T), target heading (K,)) -> contact distance``."""
+ContactFunction = Callable[[FloatArray, FloatArray, FloatArray, FloatArray], FloatArray]
+"""``(rel (B,K,T,2), own course (B,T), target heading (K,), distance (B,K,T)) ->
+contact distance``."""
 
 
 @dataclass(frozen=True)
@@ -63,21 +64,22 @@ def geometry(pred: Prediction, target_position: FloatArray, target_heading: Floa
     """
     rel = target_position[None, :, :, :] - pred.position[:, None, :, :]  # (B, K, T, 2)
     dist = np.hypot(rel[..., 0], rel[..., 1])
-    contact = np.broadcast_to(contact_fn(rel, pred.course, target_heading), dist.shape)
+    contact = np.broadcast_to(contact_fn(rel, pred.course, target_heading, dist), dist.shape)
     idx = np.argmin(dist - contact, axis=2)
     min_d = np.take_along_axis(dist, idx[..., None], axis=2)[..., 0]
     rel_cpa = np.take_along_axis(rel, idx[..., None, None], axis=2)[:, :, 0, :]
     course_cpa = np.take_along_axis(pred.course, idx, axis=1)
     lateral = np.cos(course_cpa) * rel_cpa[..., 1] - np.sin(course_cpa) * rel_cpa[..., 0]
-    # own position relative to the target, in the target's frame
+    # own position relative to the target, in the target's frame: on its starboard
+    # side when -(hn rel_e - he rel_n) > 0, i.e. hn rel_e - he rel_n < 0
     hn, he = np.cos(target_heading)[None, :, None], np.sin(target_heading)[None, :, None]
-    along = -(rel[..., 0] * hn + rel[..., 1] * he)
-    side = -(hn * rel[..., 1] - he * rel[..., 0])
-    sign = side > 0.0
+    sign = hn * rel[..., 1] - he * rel[..., 0] < 0.0
     change = sign[..., 1:] != sign[..., :-1]
     first = np.argmax(change, axis=2)
     crossed = change.any(axis=2)
-    along_at = np.take_along_axis(along[..., 1:], first[..., None], axis=2)[..., 0]
+    # how far ahead of the target, where own ship first crosses its track
+    rel_at = np.take_along_axis(rel[:, :, 1:], first[..., None, None], axis=2)[:, :, 0, :]
+    along_at = -(rel_at[..., 0] * hn[..., 0] + rel_at[..., 1] * he[..., 0])
     ahead = crossed & (along_at > 0.0) & (along_at < ahead_limit)
     return Geometry(distance=dist, contact=contact, cpa_index=idx, min_distance=min_d,
                     lateral_at_cpa=lateral, crosses_ahead=ahead,
