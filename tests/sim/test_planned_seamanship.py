@@ -130,3 +130,65 @@ def test_stand_on_keeps_course_and_speed_while_the_give_way_ship_has_room() -> N
     assert np.min(dev[on_port]) > -5.0
     # (the return to the route is asserted for the give-way cases above; in this case
     # with circles the stand-on ship runs alongside the target for long: docs/planning.md)
+
+
+def test_the_nmpc_follows_a_stand_on_alteration_to_starboard_and_never_turns_to_port() -> None:
+    """random_200 run 63 (ellipses): a stand-on ship acts for a vessel crossing from
+    port (rule 17(a)(ii), 30 deg to starboard at 1074 m). The NMPC's iterate starts from
+    the new plan (``controller.restart_on_plan``): before, one Gauss-Newton step per
+    sample kept the old plan's side of the target's domain, the ship swung 75 deg to
+    port astern of the target while it was still on the port side (rule 17(c)) and
+    passed at 135 m."""
+    spec = load_campaign_spec("random_200")
+    run = spec.generate(63, 1)[0]
+    assert run.scenario.scenario.name == "random_200-00063"
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    target = s["targets"][0]
+    assert target["label"] == "crossing_stand_on"
+    assert target["first_alteration"]["side"] == "starboard"
+    assert s["port_turns_17c"] == 0
+    assert s["min_distance_m"] > 200.0
+    back = back_on_route_after_last_cpa(rec)
+    assert back is not None and back <= 600.0
+
+
+def test_stand_on_labels_are_held_until_past_and_clear_without_flicker() -> None:
+    """random_200 run 155 (ellipses): three vessels crossing from port, own ship the
+    stand-on vessel to all. A label is not released while the path own ship will take
+    (the nominal behaviour, with the other targets' rule-17(c) floors) passes the
+    target inside the preferred distance: that is the test that engages it. Before,
+    the release looked only at the route resumed without floors, T2 was released and
+    engaged again six times, every new label took the altered heading as its floor
+    and the turn back towards the route counted as a rule-17(c) port turn; the ship
+    ended 2.4 km off its route and never back."""
+    spec = load_campaign_spec("random_200")
+    run = spec.generate(155, 1)[0]
+    assert run.scenario.scenario.name == "random_200-00155"
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    for target in s["targets"]:
+        engaged = [lab for _, lab in target["labels"] if lab != "safe"]
+        assert engaged == ["crossing_stand_on"], target["labels"]
+    assert s["port_turns_17c"] == 0
+    back = back_on_route_after_last_cpa(rec)
+    assert back is not None and back <= 600.0
+
+
+def test_a_stand_on_label_is_released_when_the_way_back_without_its_own_floor_is_clear() -> None:
+    """Imazu case 17 with circles: overtaking, a give-way crossing from starboard and a
+    vessel crossing from the port beam at own speed (stand-on). The release hysteresis
+    looks at the path own ship takes once the label is gone (the other targets'
+    floors, not this target's own): with its own floor the nominal path ran alongside
+    her, the label held for good and the ship never came back to its route."""
+    spec = load_campaign_spec("imazu_22")
+    case = next(g for g in spec.generate() if "Imazu case 17:" in
+                g.scenario.scenario.description and g.domain == "circle")
+    rec = run_scenario(case.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    assert s["port_turns_17c"] == 0
+    back = back_on_route_after_last_cpa(rec)
+    assert back is not None and back <= 600.0

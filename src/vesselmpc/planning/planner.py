@@ -183,7 +183,7 @@ class ScenarioPlanner:
         nominal_geo = geometry(nominal)
         resumed_geo = nominal_geo if resumed is None else geometry(resumed)
         changed = self._update_labels(t, own_state, start, rows, nominal_geo, nominal.t, hold,
-                                      resumed_geo)
+                                      resumed_geo, scen, release)
         pred = every if every is not None and not changed else \
             self._simulate(start, hold, scen, rows, release)
         geo = geometry(pred)
@@ -390,22 +390,45 @@ class ScenarioPlanner:
         every = None if alone else select(both, slice(0, n))
         return _rows(both, 0 if alone else self.nominal_index, 1), _rows(both, m, 1), every
 
+    def _nominal_without_floor(self, k: int, start: OwnStart, hold: float,
+                               scen: TargetScenarios, rows: FloatArray, release: FloatArray,
+                               engaged: list[int]) -> costs.Geometry | None:
+        """The geometry of the nominal behaviour with the rule-17(c) floors of the
+        ``engaged`` targets other than ``k`` (None when none of them binds: then it is
+        the route resumed without floors)."""
+        floors = self._floors(start, rows, engaged)
+        if k in engaged:
+            floors[engaged.index(k)] = math.nan
+        if not np.isfinite(floors).any():
+            return None
+        hyp, idx = _hypotheses(scen, engaged)
+        n = slice(self.nominal_index, self.nominal_index + 1)
+        pred = simulate(self.route, self.settings, start, self.route_speed, self.offsets[n],
+                        self.factors[n], self._nominal[n], hold, scen.position[hyp],
+                        rows[scen.owner[hyp], 2:4], release[scen.owner[hyp]],
+                        floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx])
+        return self._geometry(pred, scen, rows)
+
     def _at_risk(self, k: int, rows: FloatArray, here: FloatArray, own_v: FloatArray,
-                 nominal: costs.Geometry, t_rel: FloatArray, tcpa_limit: float) -> bool:
+                 nominal: costs.Geometry, t_rel: FloatArray, tcpa_limit: float,
+                 range_limit: float | None = None) -> bool:
         """Target ``k`` is a risk of collision to act on: its pass on the nominal
         behaviour comes inside the preferred distance within ``tcpa_limit`` s, it is
-        within the action range and the range is closing."""
+        within ``range_limit`` m (default: the action range) and the range is
+        closing."""
         s = self.settings
+        limit = s.action_range if range_limit is None else range_limit
         rel = rows[k, 0:2] - here
         i_cpa = int(nominal.cpa_index[0, k])
         contact = float(nominal.contact[0, k, i_cpa])
         return bool(float(nominal.min_distance[0, k]) < contact + s.pass_margin
-                    and t_rel[i_cpa] <= tcpa_limit and float(np.hypot(*rel)) <= s.action_range
+                    and t_rel[i_cpa] <= tcpa_limit and float(np.hypot(*rel)) <= limit
                     and float(rel @ (rows[k, 2:4] - own_v)) <= 0.0)
 
     def _update_labels(self, t: float, own_state: FloatArray, start: OwnStart,
                        rows: FloatArray, nominal: costs.Geometry, t_rel: FloatArray,
-                       route_course: float, resumed: costs.Geometry) -> bool:
+                       route_course: float, resumed: costs.Geometry,
+                       scen: TargetScenarios, release: FloatArray) -> bool:
         """Engage, hold and release the situation labels; True when the set changed.
 
         A target engaged while own ship is manoeuvring for another, or turning back
@@ -433,10 +456,15 @@ class ScenarioPlanner:
         # target is engaged, or becomes engaged now, the others whose pass comes
         # inside the preferred distance within group_tcpa are engaged with it, so
         # the manoeuvre made now is chosen for them too
+        # inside the action window (TCPA and range) a target is engaged alone; a
+        # grouped one needs only its pass within group_tcpa, at any range: a head-on
+        # ship closing at twice own speed is 6-7 km away 10 minutes before its pass,
+        # and a decision made now without it (the route's way back, the side chosen)
+        # runs into it (random_200 runs 6 and 99: a first alteration to port for the
+        # target engaged, the head-on ship 4.8-6.6 km ahead left out)
         grouped = bool(engaged_before) or any(
             self._at_risk(k, rows, here, own_v, nominal, t_rel, s.action_tcpa)
             for k, lab in enumerate(self._labels) if lab.situation is Situation.SAFE)
-        limit = max(s.action_tcpa, s.group_tcpa) if grouped else s.action_tcpa
         for k, lab in enumerate(self._labels):
             rel = rows[k, 0:2] - here
             rng = float(np.hypot(*rel))
@@ -445,7 +473,9 @@ class ScenarioPlanner:
             bearing = wrap_angle(math.atan2(rel[1], rel[0]) - heading)
             i_cpa = int(nominal.cpa_index[0, k])
             contact = float(nominal.contact[0, k, i_cpa])
-            at_risk = self._at_risk(k, rows, here, own_v, nominal, t_rel, limit)
+            at_risk = self._at_risk(k, rows, here, own_v, nominal, t_rel, s.action_tcpa) or (
+                grouped and self._at_risk(k, rows, here, own_v, nominal, t_rel,
+                                          max(s.action_tcpa, s.group_tcpa), math.inf))
             if lab.situation is Situation.SAFE:
                 if at_risk:
                     alpha = wrap_angle(math.atan2(rel[1], rel[0]) + math.pi - float(rows[k, 4]))
@@ -488,6 +518,22 @@ class ScenarioPlanner:
             i_again = int(resumed.cpa_index[0, k])
             again = (float(resumed.min_distance[0, k])
                      < float(resumed.contact[0, k, i_again]) + s.pass_margin and i_again > 0)
+            std = opening and rng >= s.release_range and behind
+            floor_off = (lab.situation.stand_on and k in engaged_before
+                         and bool(released[engaged_before.index(k)]))
+            if (std or floor_off) and not again:
+                # ... nor while the path own ship will take once the label is gone, the
+                # nominal behaviour with the other targets' rule-17(c) floors, would:
+                # that is the test that engages a target (random_200 run 155: a
+                # stand-on label released on the route resumed without floors, engaged
+                # again on the nominal path one step later, six times over, each time
+                # with a new floor)
+                others = self._nominal_without_floor(k, start, route_course, scen, rows,
+                                                     release, engaged_before)
+                if others is not None:
+                    i_o = int(others.cpa_index[0, k])
+                    again = (float(others.min_distance[0, k])
+                             < float(others.contact[0, k, i_o]) + s.pass_margin and i_o > 0)
             # a stand-on target that passes wide whether own ship holds its present
             # course or resumes the route now (predicted without the floor) brings no
             # risk of collision: rule 17 (and its 17(c) floor) no longer applies
@@ -501,10 +547,8 @@ class ScenarioPlanner:
             # resuming the route would not bring inside the preferred distance: its
             # label ends with the floor (a faster ship that has overtaken is past and
             # clear ahead long before the 1500 m of a target not abaft the beam)
-            floor_clear = (lab.situation.stand_on and not again and k in engaged_before
-                           and bool(released[engaged_before.index(k)]))
-            if (opening and rng >= s.release_range and behind and not again) \
-                    or clear_anyway or floor_clear:
+            floor_clear = floor_off and not again
+            if (std and not again) or clear_anyway or floor_clear:
                 lab.situation = Situation.SAFE
                 lab.stand_on_free = False
                 lab.floor = math.nan
