@@ -50,6 +50,22 @@ def test_island_blocks_the_starboard_alteration() -> None:
     assert s["domain_violations"] == 0
 
 
+def test_narrow_channel_meets_port_to_port_on_the_starboard_side() -> None:
+    # rule 9 and 14: the eastbound own ship keeps to the south (starboard) side of
+    # the fairway through the narrows and the westbound ship passes port to port;
+    # with the starboard alterations blocked by the shore it slows down, it does not
+    # cross to the other side (a decision only when every other behaviour is
+    # predicted to collide, the first step here, where the waypoint target's straight
+    # prediction runs at the route)
+    s, planner = run("chart_narrow_channel")
+    (target,) = s["targets"]
+    assert target["passing_side"] == "port"
+    assert target["min_distance_m"] > 150.0
+    port = [d for d in planner["decisions"] if d["t_s"] > 0.0 and d["course_offset_deg"] < 0.0]
+    assert port == []
+    assert s["grounding"] is False and s["domain_violations"] == 0
+
+
 def test_boxed_in_reports_and_stops_along_the_heading() -> None:
     # a 240 m channel and a faster ship coming down its centre line that does not
     # give way: no plan keeps both the shores and the domain (tests/sim/data)

@@ -607,6 +607,15 @@ class ScenarioPlanner:
                 # intentions (rules 15, 17(c))
                 small &= ~((self.offsets == 0.0) & (self.factors <= 0.5) & (land == 0.0))
             total = np.where(small, np.inf, total)
+        if self.hazards is not None and (give_way or head_on):
+            # near land, with a head-on or give-way target engaged, a turn to port
+            # crosses the target's intentions and, in a fairway, leaves the starboard
+            # side (rules 9, 14, 15): a starboard alteration or a speed reduction is
+            # the action, a port turn only when every other behaviour is predicted to
+            # collide or runs aground
+            port = self.offsets < 0.0
+            if np.any(~port & np.isfinite(total) & (risk < s.weights.collision)):
+                total = np.where(port, np.inf, total)
         if current != self.nominal_index and pred.clear_step[current] > 0 \
                 and risk[current] < s.weights.clearance:
             # hold the manoeuvre until the engaged targets are past and clear (the
