@@ -9,8 +9,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
 
 from vesselmpc.colav.colregs import ColregsConfig
 from vesselmpc.colav.domains import Domain
@@ -23,6 +26,8 @@ from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.sim import schema
 from vesselmpc.sim.chart_setup import scenario_field
+
+FloatArray = NDArray[np.float64]
 
 
 class _TargetData(Protocol):
@@ -39,6 +44,19 @@ class PlanningSetup:
 
     planner: ScenarioPlanner
     reference: PlannedReference
+    _behaviour: tuple[float, float, bool] | None = field(default=None, init=False)
+
+    def plan(self, t: float, own_state: FloatArray, target_rows: FloatArray) -> bool:
+        """Plan at ``t`` (s) and hand the chosen trajectory to the reference; True when
+        the behaviour changed (a new manoeuvre: the NMPC should restart its iterate
+        from it, :meth:`~vesselmpc.control.controller.NMPCController.
+        restart_from_reference`)."""
+        decision = self.planner.plan(t, own_state, target_rows)
+        self.reference.set_plan(decision.trajectory)
+        behaviour = (decision.course_offset, decision.speed_factor, decision.manoeuvring)
+        changed = self._behaviour is not None and behaviour != self._behaviour
+        self._behaviour = behaviour
+        return changed
 
 
 def planner_settings(cfg: schema.PlannerConfig) -> PlannerSettings:

@@ -128,7 +128,6 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
     tau_r_bounds = (description.limits.tau_r_min, description.limits.tau_r_max)
     n_steps = max(1, int(np.floor(scenario.scenario.duration / ts + 1e-9)))
     log = _Log()
-    last_behaviour: tuple[float, float, bool] | None = None  # the planner's last decision
     for k in range(n_steps):
         t = sim.t
         x = sim.state.copy()
@@ -149,14 +148,10 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
             by_seen = {tr.id: tr for tr in seen}
             rows = np.array([_planner_row(by_seen.get(tg.id), i)
                              for i, tg in enumerate(targets)]).reshape(len(targets), 5)
-            decision = planning.planner.plan(t, measured, rows)
-            planning.reference.set_plan(decision.trajectory)
-            behaviour = (decision.course_offset, decision.speed_factor, decision.manoeuvring)
-            if behaviour != last_behaviour and last_behaviour is not None:
+            if planning.plan(t, measured, rows):
                 # a new manoeuvre: the NMPC's iterate starts from it (its hard
                 # domain rows are then linearised on the side the planner chose)
                 controller.restart_from_reference()
-            last_behaviour = behaviour
         step = controller.step(t, measured, targets=seen)
         if charted is not None:
             charted.observe(t, step.solution.X, not step.fallback)
