@@ -105,6 +105,8 @@ class EncounterScore:
     violation_duration: float
     entered: bool = False
     entry_time: float = NAN
+    # s: a stand-on target's release, from which rule 17(a)(ii)/(b) lets own ship act
+    action_time: float = NAN
     situation: str = Situation.SAFE.value
     passing_side: str = "none"
     scores: dict[str, float] = field(default_factory=lambda: {r: NAN for r in RULES})
@@ -291,13 +293,17 @@ def score_encounter(own: Track, target: Track, geometry: PairGeometry | None = N
     classified on own heading and course at its start, and a give-way manoeuvre is
     measured from there. None: from the entry.
 
-    ``give_way_spans``: ``(entry, CPA)`` times (s) of OTHER targets to which own ship
-    is the give-way vessel (head-on, crossing give-way, overtaking). Rule 17(a)(i)
-    binds "where one of two vessels is to keep out of the way"; when own ship must at
-    the same time keep out of the way of a third vessel (rules 13-16), the course and
-    speed changes of that manoeuvre are not a stand-on breach. So for a stand-on
-    target whose pre-action window overlaps such a span the course and speed
-    penalties are waived; the safety and the port-turn (17(c)) terms stay.
+    ``give_way_spans``: ``(start, CPA)`` times (s) in which own ship manoeuvres
+    lawfully for OTHER targets: from the entry of one to which she is the give-way
+    vessel (head-on, crossing give-way, overtaking), and from the release of another
+    stand-on target, where rule 17(a)(ii)/(b) lets her act (:func:`score_trajectories`).
+    Rule 17(a)(i) binds "where one of two vessels is to keep out of the way"; when own
+    ship must at the same time keep out of the way of a third vessel (rules 13-16), or
+    may act for one that does not keep out of hers, the course and speed changes of
+    that manoeuvre are not a stand-on breach towards this one. So for a stand-on
+    target whose pre-action window overlaps such spans the course and speed are
+    judged only up to the first of them (what own ship changed before it had a
+    lawful reason still counts); the safety and the port-turn (17(c)) terms stay.
     """
     cfg = config or ScoringConfig()
     geo = geometry or PairGeometry()
@@ -373,12 +379,16 @@ def _score_stand_on(out: EncounterScore, own: Track, rng: FloatArray, i_entry: i
     close = np.flatnonzero(window < cfg.stand_on_action_range)
     i_release = i_entry + int(close[0]) if close.size else i_cpa
     t_a, t_b = float(own.t[i_entry]), float(own.t[i_release])
-    giving_way = any(a <= t_b and b >= t_a for a, b in give_way_spans)
-    early = manoeuvre_between(own, i_entry, i_release, cfg)
-    p_course = 0.0 if giving_way else rules.stand_on_course_penalty(
-        max(early.starboard, early.port), cfg)
-    p_speed = 0.0 if giving_way else rules.stand_on_speed_penalty(
-        max(early.speed_increase, early.speed_reduction), cfg)
+    out.action_time = t_b
+    # the course and speed are kept (rule 17(a)(i)) until own ship may act for this
+    # target, or earlier for another (a lawful span overlapping the window)
+    lawful = [a for a, b in give_way_spans if a <= t_b and b >= t_a]
+    i_keep = i_release if not lawful else min(i_release, max(i_entry, int(
+        np.searchsorted(own.t, min(lawful), side="right")) - 1))
+    early = manoeuvre_between(own, i_entry, i_keep, cfg)
+    p_course = rules.stand_on_course_penalty(max(early.starboard, early.port), cfg)
+    p_speed = rules.stand_on_speed_penalty(max(early.speed_increase, early.speed_reduction),
+                                           cfg)
     whole = out.manoeuvre
     port_turn = (situation is Situation.CROSSING_STAND_ON and whole.dominant < 0.0
                  and whole.port > cfg.port_turn_rad)
@@ -465,10 +475,12 @@ def score_trajectories(t: ArrayLike, own_states: ArrayLike, targets: ArrayLike,
     baseline = min(entries) if entries else None
     scores = [score_encounter(own, tracks[i], geometries[i], cfg, ids[i], baseline)
               for i in range(tk.shape[0])]
-    give_way = {i: (sc.entry_time, sc.time_cpa) for i, sc in enumerate(scores)
-                if sc.entered and Situation(sc.situation).give_way}
-    for i, sc in enumerate(scores):  # stand-on while giving way to another: see there
-        others = [span for j, span in give_way.items() if j != i]
+    # own ship manoeuvres lawfully for a target from the entry of a give-way one, and
+    # from the release of a stand-on one (rule 17(a)(ii)/(b)), to its CPA
+    lawful = {i: ((sc.entry_time if Situation(sc.situation).give_way else sc.action_time),
+                  sc.time_cpa) for i, sc in enumerate(scores) if sc.entered}
+    for i, sc in enumerate(scores):  # stand-on while acting for another: see there
+        others = [span for j, span in lawful.items() if j != i]
         if sc.entered and not Situation(sc.situation).give_way and others:
             scores[i] = score_encounter(own, tracks[i], geometries[i], cfg, ids[i], baseline,
                                         others)
