@@ -20,6 +20,7 @@ from shapely.geometry import LineString, Point
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.colav.colregs import Situation
 from vesselmpc.planning.prediction import Prediction
+from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 
 FloatArray = NDArray[np.float64]
@@ -204,11 +205,20 @@ def deviation(offsets: FloatArray, factors: FloatArray, nominal: BoolArray,
     return np.asarray(course + w.speed * (1.0 - factors) + off_route, dtype=float)
 
 
-def detour(pred: Prediction, settings: PlannerSettings) -> FloatArray:
-    """Fraction of the horizon before the return to the route, weighted, ``(B,)``."""
+def detour(pred: Prediction, settings: PlannerSettings, route: Route) -> FloatArray:
+    """Fraction of the horizon before the return to the route, weighted, plus the
+    distance still off the route at the horizon's end, ``(B,)``.
+
+    The fraction saturates at 1 for a behaviour that never returns; the distance
+    left does not: holding an alteration beside a ship that never draws clear (same
+    speed, on a near-parallel course) costs more the further it leads from the route,
+    so a speed reduction that lets her draw ahead and returns astern of her wins.
+    """
+    w = settings.weights
     steps = max(pred.t.size - 1, 1)
     fraction = np.minimum(pred.clear_step, steps) / steps
-    return np.asarray(settings.weights.detour * fraction, dtype=float)
+    left = np.abs(route.cross_track(pred.position[:, -1, :]))
+    return np.asarray(w.detour * fraction + w.off_route * left / 1000.0, dtype=float)
 
 
 def transition(offsets: FloatArray, factors: FloatArray, current: int | None,

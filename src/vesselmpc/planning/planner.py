@@ -578,7 +578,7 @@ class ScenarioPlanner:
         rules = costs.colregs_penalty(geo, labels, [lab.stand_on_free for lab in self._labels],
                                       port_side, self.offsets, self._nominal, s)
         dev = (costs.deviation(self.offsets, self.factors, self._nominal, s)
-               + costs.detour(pred, s))
+               + costs.detour(pred, s, self.route))
         trans = costs.transition(self.offsets, self.factors, self._current, self._nominal, s)
         total = risk + rules + dev + trans
         magnitude = np.abs(self.offsets)

@@ -42,6 +42,7 @@ class CostWeights(Section, path="collision.planner.weights"):
         parallel: any behaviour off the route (the parallel track costs only this).
         detour: the fraction of the horizon a behaviour spends before its return to
             the route (1 when it never returns: an encounter left unresolved).
+        off_route: per km off the route at the end of the horizon.
         switch: starting a new manoeuvre (plus ``course_change`` per 90 degrees squared;
             easing a manoeuvre or resuming the route pays no ``switch``).
         course_change: see ``switch``.
@@ -63,6 +64,7 @@ class CostWeights(Section, path="collision.planner.weights"):
     port_turn_17c: NonNegative = 150.0
     parallel: NonNegative = 0.3
     detour: NonNegative = 6.0
+    off_route: NonNegative = 2.0
     switch: NonNegative = 1.5
     course_change: NonNegative = 2.0
 
