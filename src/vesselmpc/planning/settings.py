@@ -64,7 +64,7 @@ class CostWeights(Section, path="collision.planner.weights"):
     port_turn_17c: NonNegative = 150.0
     parallel: NonNegative = 0.3
     detour: NonNegative = 6.0
-    off_route: NonNegative = 2.0
+    off_route: NonNegative = 1.0
     switch: NonNegative = 1.5
     course_change: NonNegative = 2.0
 
