@@ -46,6 +46,7 @@ FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.intp]
 _STARBOARD_SIDE = math.radians(120.0)  # rad: bearings 0..this are "on the starboard side"
+_ASTERN_SECTOR = math.radians(112.5)  # rad: bearings beyond this are in the stern sector
 # rad: own course within this of the route's course is on it (for the labels' reference)
 _ON_COURSE = math.radians(5.0)
 
@@ -291,11 +292,17 @@ class ScenarioPlanner:
         back = float(self.route.los_course(here, s.lookahead, s.max_intercept)[0])
         own = start.speed * np.array([math.cos(start.course), math.sin(start.course)])
         rel = rows[engaged, 0:2] - here
+        far = self._floor_release(engaged)
+        # a target past and drawing away in own astern sector (more than 22.5 deg
+        # abaft the beam, where an overtaking ship would come up): the way back to
+        # port opens the range too, and the preferred passing distance is enough
+        bearing = np.array([wrap_angle(math.atan2(r[1], r[0]) - start.course) for r in rel])
+        astern = np.abs(bearing) > _ASTERN_SECTOR
+        far = np.where(astern, self.domains.mean_contact()[engaged] + s.pass_margin, far)
         return floor_released(rel[None, :, 0], rel[None, :, 1], rows[engaged, 2],
                               rows[engaged, 3], own[:1], own[1:],
                               np.array([self.route_speed * math.cos(back)]),
-                              np.array([self.route_speed * math.sin(back)]),
-                              self._floor_release(engaged))[0]
+                              np.array([self.route_speed * math.sin(back)]), far)[0]
 
     def _land(self, pred: Prediction, start: OwnStart, hold: float, scen: TargetScenarios,
               rows: FloatArray, release: FloatArray) -> FloatArray:
