@@ -132,7 +132,7 @@ class PlannerSettings:
     speed_time_constant: float = 60.0
     acceleration: float = 0.05
     lookahead: float = 400.0
-    max_intercept: float = math.radians(45.0)
+    max_intercept: float = math.radians(30.0)
     hold_time: float = 120.0
     weights: CostWeights = CostWeights()
     target_motion: TargetMotionSettings = field(default_factory=TargetMotionSettings)

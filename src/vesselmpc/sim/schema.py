@@ -443,7 +443,7 @@ class PlannerConfig(Strict):
     speed_time_constant: Positive = 60.0
     acceleration: Positive = 0.05
     lookahead: Positive = 400.0
-    max_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 45.0
+    max_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 30.0
     hold_time: NonNegative = 120.0
     weights: CostWeights = CostWeights()
     target_motion: TargetMotionSettings = TargetMotionSettings()
