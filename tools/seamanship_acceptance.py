@@ -85,8 +85,15 @@ def evaluate(runs: Any, targets: Any) -> list[dict[str, Any]]:
                    | ~(ok_runs["back_on_route_after_last_cpa_s"].fillna(math.inf)
                        <= BACK_ON_ROUTE_S)]
     worst = ok_runs["back_on_route_after_last_cpa_s"].max()
+    # never back before the run ended, which came less than 600 s after the last CPA:
+    # the verdict is open, and counted as not back
+    cut = late[late["back_on_route_after_last_cpa_s"].isna()
+               & (late["duration_s"] - late["last_cpa_s"] < BACK_ON_ROUTE_S)] \
+        if "last_cpa_s" in late.columns else late.iloc[0:0]
+    cut_note = f"; {len(cut)} of them ended < {BACK_ON_ROUTE_S:.0f} s after it" if len(cut) else ""
     out.append(_line(f"every run back within 50 m of its route within {BACK_ON_ROUTE_S:.0f} s "
-                     "after its last CPA", f"{len(late)} runs not (slowest {worst:.0f} s)",
+                     "after its last CPA",
+                     f"{len(late)} runs not (slowest {worst:.0f} s{cut_note})",
                      len(late) == 0, _ids(late)))
     spd = int(ok_runs["speed_excursion_steps"].fillna(0).sum())
     spd_runs = ok_runs[ok_runs["speed_excursion_steps"].fillna(0) > 0]

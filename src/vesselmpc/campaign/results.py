@@ -38,6 +38,7 @@ RUN_FIELDS: list[tuple[str, str]] = [
     ("min_clearance_m", "float64"), ("surge_min", "float64"), ("surge_max", "float64"),
     ("max_rate_of_turn_deg_s", "float64"), ("max_route_deviation_m", "float64"),
     ("back_on_route", "bool"), ("back_on_route_after_last_cpa_s", "float64"),
+    ("last_cpa_s", "float64"),
     ("first_alteration_side", "string"), ("first_alteration_t_s", "float64"),
     ("variant", "string"), ("encounter_index", "int64"),
     ("grounding", "bool"), ("min_obstacle_clearance_m", "float64"),

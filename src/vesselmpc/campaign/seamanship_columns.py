@@ -43,6 +43,7 @@ def seamanship_columns(record: SimulationRecord) -> tuple[dict[str, Any],
     run["max_route_deviation_m"] = _num(enc.get("max_route_deviation_m"))
     run["back_on_route"] = bool(enc.get("back_on_route", True))
     run["back_on_route_after_last_cpa_s"] = _num(enc.get("back_on_route_after_last_cpa_s"))
+    run["last_cpa_s"] = _num(enc.get("last_cpa_s"))
     targets: dict[str, dict[str, Any]] = {}
     first: dict[str, Any] | None = None
     for item in enc.get("targets", []):

@@ -26,7 +26,8 @@ when the surge speed is near zero):
 - *back on route*: the first time after the last CPA from which own ship stays
   within ``BACK_ON_ROUTE_M`` of the route, in seconds after the last CPA (None: not
   within the run); ``back_on_route`` is True when that is at most
-  ``BACK_ON_ROUTE_S``.
+  ``BACK_ON_ROUTE_S``; ``last_cpa_s`` is the time of the last CPA (s), so a run that
+  ended less than ``BACK_ON_ROUTE_S`` after it can be told apart.
 """
 
 from __future__ import annotations
@@ -204,6 +205,7 @@ def seamanship_metrics(record: SimulationRecord) -> dict[str, Any]:
     out["crossings_ahead"] = int(sum(t["crossed_ahead_m"] is not None for t in per_target))
     out["port_turns_17c"] = int(sum(t["port_turn_17c"] for t in per_target))
     last_cpa = max(cpa_times)
+    out["last_cpa_s"] = float(last_cpa)
     off = _polyline_distance(own[:, StateIndex.X:StateIndex.Y + 1], route)
     out["max_route_deviation_m"] = float(np.max(off))
     after = ft >= last_cpa
