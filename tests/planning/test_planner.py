@@ -435,3 +435,28 @@ def test_the_conflict_of_random_200_run_99_is_decided_once_to_starboard() -> Non
     assert d.situations == {"T1": "crossing_give_way", "T2": "head_on", "T3": "head_on"}
     assert d.engaged == ("T1", "T2", "T3")
     assert d.course_offset >= math.radians(30.0) - 1e-9
+
+
+def test_the_detour_costs_the_distance_still_off_the_route_at_the_horizons_end() -> None:
+    """Two behaviours that never return within the horizon (a rule-17(c) floor held for
+    a target that stays abreast) have the same share of the horizon off the route;
+    the one that leads further off costs ``weights.off_route`` per km more, so holding
+    on beside a ship that never draws clear is not free after the first horizon."""
+    from vesselmpc.planning import cost as costs
+
+    route = Route([[0.0, 0.0], [30000.0, 0.0]])
+    s = PlannerSettings()
+    abreast = np.array([[0.0, -400.0]])  # keeps abreast on the port side, own speed
+    args = (route, s, OwnStart(0.0, 0.0, 0.0, U), U,
+            np.array([math.radians(15.0), math.radians(45.0)]), np.array([1.0, 1.0]),
+            np.array([False, False]), 0.0,
+            np.repeat(abreast[:, None, :], s.steps + 1, axis=1)
+            + U * np.arange(s.steps + 1)[None, :, None] * s.time_step * np.array([1.0, 0.0]),
+            np.array([[U, 0.0]]), np.array([250.0]))
+    held = simulate(*args, floors=np.array([0.0]))
+    assert np.all(held.clear_step > s.steps)  # neither returns
+    d = costs.detour(held, s, route)
+    off = np.abs(route.cross_track(held.position[:, -1, :])) / 1000.0
+    assert off[1] > off[0] + 1.0
+    assert d[1] - d[0] == pytest.approx(s.weights.off_route * (off[1] - off[0]))
+    assert d[0] == pytest.approx(s.weights.detour + s.weights.off_route * off[0])

@@ -192,3 +192,39 @@ def test_a_stand_on_label_is_released_when_the_way_back_without_its_own_floor_is
     assert s["port_turns_17c"] == 0
     back = back_on_route_after_last_cpa(rec)
     assert back is not None and back <= 600.0
+
+
+def test_a_stand_on_ship_lets_a_ship_keeping_abreast_draw_ahead_and_returns() -> None:
+    """random_200 run 181 (circles): after the 17(a)(ii) alteration to starboard a ship
+    crossing from port at own speed keeps abreast on the port side, its rule-17(c)
+    floor holding. Holding on costs the distance it still leads off the route at the
+    horizon's end (``weights.off_route``), so the ship slows and lets her draw ahead
+    instead. Before, it ran alongside her to the end of the run, 4.1 km off its
+    route."""
+    spec = load_campaign_spec("random_200")
+    run = spec.generate(181, 1)[0]
+    assert run.scenario.scenario.name == "random_200-00181"
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    assert s["port_turns_17c"] == 0
+    assert s["max_route_deviation_m"] < 1000.0
+    back = back_on_route_after_last_cpa(rec)
+    assert back is not None and back <= 600.0
+
+
+def test_the_floor_lifts_for_a_ship_drawing_away_astern() -> None:
+    """random_200 run 20 (ellipses): the ship crossing from port passes astern at 268 m
+    after own ship's 17(a)(ii) alteration. Once she is in own stern sector with the
+    range opening, on own course and on the way back, the rule-17(c) floor lifts at
+    the preferred passing distance (not 500 m): the return starts some 70 s sooner and
+    is done within 600 s of the CPA."""
+    spec = load_campaign_spec("random_200")
+    run = spec.generate(20, 1)[0]
+    assert run.scenario.scenario.name == "random_200-00020"
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    assert s["port_turns_17c"] == 0
+    back = back_on_route_after_last_cpa(rec)
+    assert back is not None and back <= 600.0
