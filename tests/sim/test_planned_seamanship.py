@@ -217,8 +217,8 @@ def test_the_floor_lifts_for_a_ship_drawing_away_astern() -> None:
     """random_200 run 20 (ellipses): the ship crossing from port passes astern at 268 m
     after own ship's 17(a)(ii) alteration. Once she is in own stern sector with the
     range opening, on own course and on the way back, the rule-17(c) floor lifts at
-    the preferred passing distance (not 500 m): the return starts some 70 s sooner and
-    is done within 600 s of the CPA."""
+    the preferred passing distance: the turn back to port starts with her still
+    nearer than 500 m (before, at 500 m, 75 s later)."""
     spec = load_campaign_spec("random_200")
     run = spec.generate(20, 1)[0]
     assert run.scenario.scenario.name == "random_200-00020"
@@ -226,5 +226,14 @@ def test_the_floor_lifts_for_a_ship_drawing_away_astern() -> None:
     s = run_summary(rec)
     assert s["domain_violations"] == 0 and s["collision"] is False
     assert s["port_turns_17c"] == 0
-    back = back_on_route_after_last_cpa(rec)
-    assert back is not None and back <= 600.0
+    ft, own, tgt = rec.fine_t, rec.fine_x, rec.targets_fine[0]
+    rel = tgt[:, 0:2] - own[:, 0:2]
+    rng = np.hypot(rel[:, 0], rel[:, 1])
+    i_cpa = int(np.argmin(rng))
+    # the return: own heading to port of the route's course (north) after the CPA
+    back = i_cpa + int(np.argmax(own[i_cpa:, 2] < -math.radians(5.0)))
+    assert own[back, 2] < -math.radians(5.0)
+    bearing = math.atan2(rel[back, 1], rel[back, 0]) - own[back, 2]
+    assert abs(math.atan2(math.sin(bearing), math.cos(bearing))) > math.radians(112.5)
+    assert rng[back] < 450.0 and rng[back] > rng[i_cpa]
+    assert ft[back] - ft[i_cpa] < 200.0
