@@ -138,6 +138,8 @@ class ScenarioPlanner:
         self.parallel_index = len(grid) - 1
         self._nominal = np.arange(self.offsets.size) == self.nominal_index
         self._labels = [_Label() for _ in self.targets]
+        self._clear_settings = dataclasses.replace(
+            self.settings, max_intercept=self.settings.clear_intercept)
         self._motion = TargetMotion(len(self.targets), self.settings.target_motion)
         self._current: int = self.nominal_index
         self._since = -math.inf
@@ -155,7 +157,21 @@ class ScenarioPlanner:
 
     def plan(self, t: float, own_state: FloatArray, target_rows: FloatArray) -> Decision:
         """Decide at time ``t`` (s) from own state ``[x, y, psi, u, v, r]`` and target rows
-        ``[north, east, v_north, v_east, heading]`` (one per target, in order)."""
+        ``[north, east, v_north, v_east, heading]`` (one per target, in order).
+
+        While no target is engaged (from the last step) the return to the route may
+        intercept it at ``settings.clear_intercept``; with one engaged, at
+        ``max_intercept`` (the turn back is then part of the encounter)."""
+        configured = self.settings
+        if not self._engaged():
+            self.settings = self._clear_settings
+        try:
+            return self._plan(t, own_state, target_rows)
+        finally:
+            self.settings = configured
+
+    def _plan(self, t: float, own_state: FloatArray, target_rows: FloatArray) -> Decision:
+        """:meth:`plan` with the settings of this step."""
         start_clock = time.perf_counter()
         start_cpu = time.process_time()
         rows = np.asarray(target_rows, dtype=float).reshape(-1, 5)

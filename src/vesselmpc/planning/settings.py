@@ -108,6 +108,8 @@ class PlannerSettings:
         acceleration: largest speed change, m/s^2.
         lookahead: line-of-sight lookahead of the return to the route, m.
         max_intercept: largest angle between the return course and the route, rad.
+        clear_intercept: the same, once no target is engaged (every one past and
+            clear, nothing a risk), rad: a steeper return when nothing is about.
         hold_time: shortest time a new behaviour is held (hysteresis), s.
         weights: the cost weights.
         target_motion: the targets' turn estimate, its bounded prediction and the
@@ -133,6 +135,7 @@ class PlannerSettings:
     acceleration: float = 0.05
     lookahead: float = 400.0
     max_intercept: float = math.radians(30.0)
+    clear_intercept: float = math.radians(45.0)
     hold_time: float = 120.0
     weights: CostWeights = CostWeights()
     target_motion: TargetMotionSettings = field(default_factory=TargetMotionSettings)
@@ -141,7 +144,7 @@ class PlannerSettings:
         positive = ("horizon", "time_step", "action_tcpa", "action_range", "group_tcpa",
                     "turn_rate",
                     "course_time_constant", "speed_time_constant", "acceleration",
-                    "lookahead", "max_intercept")
+                    "lookahead", "max_intercept", "clear_intercept")
         for name in positive:
             value = getattr(self, name)
             if not math.isfinite(value) or value <= 0.0:

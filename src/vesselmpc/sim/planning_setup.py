@@ -75,6 +75,7 @@ def planner_settings(cfg: schema.PlannerConfig) -> PlannerSettings:
         course_time_constant=cfg.course_time_constant,
         speed_time_constant=cfg.speed_time_constant, acceleration=cfg.acceleration,
         lookahead=cfg.lookahead, max_intercept=math.radians(cfg.max_intercept_deg),
+        clear_intercept=math.radians(cfg.clear_intercept_deg),
         hold_time=cfg.hold_time,
         weights=cfg.weights, target_motion=cfg.target_motion)
 

@@ -416,7 +416,8 @@ class PlannerConfig(Strict):
     (or the pass half that time away) (rule 17(a)(ii)/(b)). ``turn_rate_deg_s``,
     ``course_time_constant``, ``speed_time_constant`` (s) and ``acceleration`` (m/s^2)
     shape the own-ship response model; ``lookahead`` (m) and ``max_intercept_deg`` the
-    line-of-sight return to the route. ``[collision.planner.target_motion]``: the
+    line-of-sight return to the route (``clear_intercept_deg`` once no target is
+    engaged). ``[collision.planner.target_motion]``: the
     targets' rate-of-turn estimate from their reports, the bounded prediction of a turn
     in progress and its further hypotheses (the turn cut short to ``turn_fractions``
     of it, 0 = straight on; the worst of them is scored).
@@ -444,6 +445,7 @@ class PlannerConfig(Strict):
     acceleration: Positive = 0.05
     lookahead: Positive = 400.0
     max_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 30.0
+    clear_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 45.0
     hold_time: NonNegative = 120.0
     weights: CostWeights = CostWeights()
     target_motion: TargetMotionSettings = TargetMotionSettings()
