@@ -460,3 +460,21 @@ def test_the_detour_costs_the_distance_still_off_the_route_at_the_horizons_end()
     assert off[1] > off[0] + 1.0
     assert d[1] - d[0] == pytest.approx(s.weights.off_route * (off[1] - off[0]))
     assert d[0] == pytest.approx(s.weights.detour + s.weights.off_route * off[0])
+
+
+def test_with_no_target_engaged_the_return_intercepts_at_clear_intercept() -> None:
+    """1 km to starboard of the route with nothing about, the way back steers 45 deg to
+    the route (``clear_intercept``); with a target engaged the return is part of the
+    encounter and keeps ``max_intercept`` (30 deg)."""
+    off = OWN.copy()
+    off[1] = 1000.0
+    free = planner(0).plan(0.0, off, np.zeros((0, 5)))
+    assert min(free.trajectory.course) == pytest.approx(-math.radians(45.0), abs=1e-6)
+    same = planner(0, clear_intercept=math.radians(30.0)).plan(0.0, off, np.zeros((0, 5)))
+    assert min(same.trajectory.course) == pytest.approx(-math.radians(30.0), abs=1e-6)
+    p = planner(1)
+    p._labels[0].situation = Situation.OVERTAKEN  # engaged: a ship coming up astern
+    p._labels[0].history = [(0.0, "overtaken")]
+    behind = [off[0] - 3000.0, off[1] - 1000.0, 2.0 * U, 0.0, 0.0]
+    engaged = p.plan(0.0, off, np.array([behind]))
+    assert min(engaged.trajectory.course) >= -math.radians(30.0) - 1e-6

@@ -160,10 +160,12 @@ class ScenarioPlanner:
         ``[north, east, v_north, v_east, heading]`` (one per target, in order).
 
         While no target is engaged (from the last step) the return to the route may
-        intercept it at ``settings.clear_intercept``; with one engaged, at
-        ``max_intercept`` (the turn back is then part of the encounter)."""
+        intercept it at ``settings.clear_intercept`` in open water; with one engaged,
+        at ``max_intercept`` (the turn back is then part of the encounter), and so
+        with a chart (a steeper cut back across confined waters: in ``chart_100`` it
+        raised the failed QPs from 88 to 125)."""
         configured = self.settings
-        if not self._engaged():
+        if not self._engaged() and self.hazards is None:
             self.settings = self._clear_settings
         try:
             return self._plan(t, own_state, target_rows)

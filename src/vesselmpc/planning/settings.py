@@ -109,7 +109,8 @@ class PlannerSettings:
         lookahead: line-of-sight lookahead of the return to the route, m.
         max_intercept: largest angle between the return course and the route, rad.
         clear_intercept: the same, once no target is engaged (every one past and
-            clear, nothing a risk), rad: a steeper return when nothing is about.
+            clear, nothing a risk), in open water (no chart), rad: a steeper return
+            when nothing is about.
         hold_time: shortest time a new behaviour is held (hysteresis), s.
         weights: the cost weights.
         target_motion: the targets' turn estimate, its bounded prediction and the

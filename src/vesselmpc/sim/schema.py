@@ -417,7 +417,7 @@ class PlannerConfig(Strict):
     ``course_time_constant``, ``speed_time_constant`` (s) and ``acceleration`` (m/s^2)
     shape the own-ship response model; ``lookahead`` (m) and ``max_intercept_deg`` the
     line-of-sight return to the route (``clear_intercept_deg`` once no target is
-    engaged). ``[collision.planner.target_motion]``: the
+    engaged, in open water). ``[collision.planner.target_motion]``: the
     targets' rate-of-turn estimate from their reports, the bounded prediction of a turn
     in progress and its further hypotheses (the turn cut short to ``turn_fractions``
     of it, 0 = straight on; the worst of them is scored).
