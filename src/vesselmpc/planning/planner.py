@@ -168,12 +168,14 @@ class ScenarioPlanner:
         if not self._engaged() and self.hazards is None:
             self.settings = self._clear_settings
         try:
-            return self._plan(t, own_state, target_rows)
+            return self._plan(t, own_state, target_rows, configured)
         finally:
             self.settings = configured
 
-    def _plan(self, t: float, own_state: FloatArray, target_rows: FloatArray) -> Decision:
-        """:meth:`plan` with the settings of this step."""
+    def _plan(self, t: float, own_state: FloatArray, target_rows: FloatArray,
+              configured: PlannerSettings) -> Decision:
+        """:meth:`plan` with the settings of this step (``configured``: those with
+        ``max_intercept``, taken up again as soon as a target is engaged)."""
         start_clock = time.perf_counter()
         start_cpu = time.process_time()
         rows = np.asarray(target_rows, dtype=float).reshape(-1, 5)
@@ -203,6 +205,10 @@ class ScenarioPlanner:
         resumed_geo = nominal_geo if resumed is None else geometry(resumed)
         changed = self._update_labels(t, own_state, start, rows, nominal_geo, nominal.t, hold,
                                       resumed_geo, scen, release)
+        if self._engaged() and self.settings is not configured:
+            # engaged now: the decision is made with the encounter's return intercept
+            self.settings = configured
+            self._memo, self._step_cache, every = {}, {}, None
         pred = every if every is not None and not changed else \
             self._simulate(start, hold, scen, rows, release)
         geo = geometry(pred)
