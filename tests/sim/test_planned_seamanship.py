@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pytest
@@ -34,6 +35,17 @@ class Alteration:
 def _deviation_deg(rec: SimulationRecord) -> np.ndarray:
     ref_course = np.interp(rec.fine_t, rec.t, rec.x_ref[:, 2])
     return np.degrees((rec.fine_x[:, 2] - ref_course + np.pi) % (2 * np.pi) - np.pi)
+
+
+def _random_200_run(index: int) -> tuple[SimulationRecord, dict[str, Any]]:
+    """Run ``index`` of the shipped ``random_200`` in closed loop, its record and
+    summary; safe (no domain violation, no collision)."""
+    run = load_campaign_spec("random_200").generate(index, 1)[0]
+    assert run.scenario.scenario.name == f"random_200-{index:05d}"
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    return rec, s
 
 
 def first_alteration(rec: SimulationRecord, target: int = 0) -> Alteration | None:
@@ -139,12 +151,7 @@ def test_the_nmpc_follows_a_stand_on_alteration_to_starboard_and_never_turns_to_
     sample kept the old plan's side of the target's domain, the ship swung 75 deg to
     port astern of the target while it was still on the port side (rule 17(c)) and
     passed at 135 m."""
-    spec = load_campaign_spec("random_200")
-    run = spec.generate(63, 1)[0]
-    assert run.scenario.scenario.name == "random_200-00063"
-    rec = run_scenario(run.scenario)
-    s = run_summary(rec)
-    assert s["domain_violations"] == 0 and s["collision"] is False
+    rec, s = _random_200_run(63)
     target = s["targets"][0]
     assert target["label"] == "crossing_stand_on"
     assert target["first_alteration"]["side"] == "starboard"
@@ -163,12 +170,7 @@ def test_stand_on_labels_are_held_until_past_and_clear_without_flicker() -> None
     engaged again six times, every new label took the altered heading as its floor
     and the turn back towards the route counted as a rule-17(c) port turn; the ship
     ended 2.4 km off its route and never back."""
-    spec = load_campaign_spec("random_200")
-    run = spec.generate(155, 1)[0]
-    assert run.scenario.scenario.name == "random_200-00155"
-    rec = run_scenario(run.scenario)
-    s = run_summary(rec)
-    assert s["domain_violations"] == 0 and s["collision"] is False
+    rec, s = _random_200_run(155)
     for target in s["targets"]:
         engaged = [lab for _, lab in target["labels"] if lab != "safe"]
         assert engaged == ["crossing_stand_on"], target["labels"]
@@ -201,12 +203,7 @@ def test_a_stand_on_ship_lets_a_ship_keeping_abreast_draw_ahead_and_returns() ->
     horizon's end (``weights.off_route``), so the ship slows and lets her draw ahead
     instead. Before, it ran alongside her to the end of the run, 4.1 km off its
     route."""
-    spec = load_campaign_spec("random_200")
-    run = spec.generate(181, 1)[0]
-    assert run.scenario.scenario.name == "random_200-00181"
-    rec = run_scenario(run.scenario)
-    s = run_summary(rec)
-    assert s["domain_violations"] == 0 and s["collision"] is False
+    rec, s = _random_200_run(181)
     assert s["port_turns_17c"] == 0
     assert s["max_route_deviation_m"] < 1000.0
     back = back_on_route_after_last_cpa(rec)
@@ -219,12 +216,7 @@ def test_the_floor_lifts_for_a_ship_drawing_away_astern() -> None:
     range opening, on own course and on the way back, the rule-17(c) floor lifts at
     the preferred passing distance: the turn back to port starts with her still
     nearer than 500 m (before, at 500 m, 75 s later)."""
-    spec = load_campaign_spec("random_200")
-    run = spec.generate(20, 1)[0]
-    assert run.scenario.scenario.name == "random_200-00020"
-    rec = run_scenario(run.scenario)
-    s = run_summary(rec)
-    assert s["domain_violations"] == 0 and s["collision"] is False
+    rec, s = _random_200_run(20)
     assert s["port_turns_17c"] == 0
     ft, own, tgt = rec.fine_t, rec.fine_x, rec.targets_fine[0]
     rel = tgt[:, 0:2] - own[:, 0:2]
