@@ -140,6 +140,16 @@ def _position_gap(solution: SolveResult) -> float:
     return float(np.max(np.hypot(*(ahead[:, :2] - solution.X[1:, :2]).T)))
 
 
+def _warm_up(ctl: NMPCController) -> np.ndarray:
+    """Four 5 s steps of ``ctl`` on the plant from the reference's start; the state."""
+    x = np.array([0.0, 0.0, np.pi / 4, 5.0, 0.0, 0.0])
+    plant = FastFunction(VesselModel(SPEC).fine_grid_integrator(0.1, 50))
+    for k in range(4):
+        step = ctl.step(5.0 * k, x)
+        x = plant(x, np.tile(step.tau[:, None], (1, 50)), np.zeros((10, 50)))[:, -1]
+    return x
+
+
 @pytest.mark.parametrize("gap", [0.0, 5.0])
 def test_extra_iterations_while_the_plan_is_far_from_its_dynamics(gap: float) -> None:
     """A jump of the reference (a new plan of the planner): one real-time iteration
@@ -148,11 +158,7 @@ def test_extra_iterations_while_the_plan_is_far_from_its_dynamics(gap: float) ->
     counting = CountingBackend(make_backend("acados", DESC))
     schedule = SolveSchedule(warmup_iterations=10, max_shooting_gap=gap)
     ctl = NMPCController(DESC, counting, reference(), schedule=schedule)
-    x = np.array([0.0, 0.0, np.pi / 4, 5.0, 0.0, 0.0])
-    plant = FastFunction(VesselModel(SPEC).fine_grid_integrator(0.1, 50))
-    for k in range(4):
-        step = ctl.step(5.0 * k, x)
-        x = plant(x, np.tile(step.tau[:, None], (1, 50)), np.zeros((10, 50)))[:, -1]
+    x = _warm_up(ctl)
     # the reference turns 90 deg to port and moves 300 m to the side
     ctl.reference = VirtualVessel(SPEC, [x[0] + 200.0, x[1] - 200.0, -np.pi / 4, 5.0, 0.0, 0.0],
                                   [120e3, 0.0], duration=600)
@@ -177,11 +183,7 @@ def test_a_new_plan_restarts_the_iterate_from_the_reference(restart: bool) -> No
     counting = CountingBackend(make_backend("acados", DESC))
     schedule = SolveSchedule(warmup_iterations=10, restart_on_plan=restart)
     ctl = NMPCController(DESC, counting, reference(), schedule=schedule)
-    x = np.array([0.0, 0.0, np.pi / 4, 5.0, 0.0, 0.0])
-    plant = FastFunction(VesselModel(SPEC).fine_grid_integrator(0.1, 50))
-    for k in range(4):
-        step = ctl.step(5.0 * k, x)
-        x = plant(x, np.tile(step.tau[:, None], (1, 50)), np.zeros((10, 50)))[:, -1]
+    x = _warm_up(ctl)
     # a new plan: from where the ship is, 90 deg to port (the planner's reference
     # starts at the ship's position)
     ctl.reference = VirtualVessel(SPEC, [x[0], x[1], -np.pi / 4, 5.0, 0.0, 0.0],

@@ -48,6 +48,18 @@ def _random_200_run(index: int) -> tuple[SimulationRecord, dict[str, Any]]:
     return rec, s
 
 
+def _imazu_run(case: int, domain: str) -> tuple[SimulationRecord, dict[str, Any]]:
+    """Imazu ``case`` with ``domain`` from the shipped ``imazu_22`` in closed loop, its
+    record and summary; safe (no domain violation, no collision)."""
+    run = next(g for g in load_campaign_spec("imazu_22").generate()
+               if f"Imazu case {case}:" in g.scenario.scenario.description
+               and g.domain == domain)
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    return rec, s
+
+
 def first_alteration(rec: SimulationRecord, target: int = 0) -> Alteration | None:
     dev = _deviation_deg(rec)
     idx = np.flatnonzero(np.abs(dev) > 5.0)
@@ -118,12 +130,7 @@ def test_head_on_passes_port_to_port_after_an_early_starboard_alteration() -> No
 
 
 def test_stand_on_keeps_course_and_speed_while_the_give_way_ship_has_room() -> None:
-    spec = load_campaign_spec("imazu_22")
-    case4 = next(g for g in spec.generate() if "Imazu case 4:" in
-                 g.scenario.scenario.description and g.domain == "circle")
-    rec = run_scenario(case4.scenario)
-    s = run_summary(rec)
-    assert s["domain_violations"] == 0 and s["collision"] is False
+    rec, _ = _imazu_run(4, "circle")
     dev = _deviation_deg(rec)
     u = rec.fine_x[:, 3]
     # the target would meet own ship at 900 s: until 17(a)(ii) applies (the planner's
@@ -185,12 +192,7 @@ def test_a_stand_on_label_is_released_when_the_way_back_without_its_own_floor_is
     looks at the path own ship takes once the label is gone (the other targets'
     floors, not this target's own): with its own floor the nominal path ran alongside
     her, the label held for good and the ship never came back to its route."""
-    spec = load_campaign_spec("imazu_22")
-    case = next(g for g in spec.generate() if "Imazu case 17:" in
-                g.scenario.scenario.description and g.domain == "circle")
-    rec = run_scenario(case.scenario)
-    s = run_summary(rec)
-    assert s["domain_violations"] == 0 and s["collision"] is False
+    rec, s = _imazu_run(17, "circle")
     assert s["port_turns_17c"] == 0
     back = back_on_route_after_last_cpa(rec)
     assert back is not None and back <= 600.0
