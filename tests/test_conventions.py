@@ -16,6 +16,12 @@ def test_wrap_angle_range_and_equivalence(a: float) -> None:
     assert np.isclose(np.sin(w), np.sin(a), atol=1e-9)
 
 
+@given(angles)
+def test_wrap_angle_of_a_float_is_the_array_result_exactly(a: float) -> None:
+    # floats take Python's % (the per-step path), arrays numpy's mod
+    assert cv.wrap_angle(float(a)) == float(cv.wrap_angle(np.array([a]))[0])
+
+
 def test_wrap_angle_boundaries() -> None:
     assert cv.wrap_angle(np.pi) == pytest.approx(np.pi)
     assert cv.wrap_angle(-np.pi) == pytest.approx(np.pi)

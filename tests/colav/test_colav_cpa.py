@@ -58,3 +58,21 @@ def test_passing_side_head_on() -> None:
     assert passing_side([0, 0], [5, 0], 0.0, [500, -20], [2, 0]) == "port"
     off = lateral_offset_at_cpa([0, 0], [5, 0], 0.0, [2000, -30], [-5, 0])
     assert float(off) == pytest.approx(-30.0)
+
+
+def test_one_pair_gives_the_vectorised_result_bit_for_bit() -> None:
+    """One (2,) pair takes a float path (the per-step call); it must not differ from
+    the array form in a single bit, or the closed loops would depend on the call."""
+    rng = np.random.default_rng(7)
+    for k in range(2000):
+        own_p, own_v = rng.normal(0, 1000, 2), rng.normal(0, 5, 2)
+        tgt_p, tgt_v = rng.normal(0, 1000, 2), rng.normal(0, 5, 2)
+        if k % 5 == 0:
+            tgt_v = own_v.copy()  # no relative motion: TCPA 0
+        if k % 7 == 0:
+            tgt_p = own_p.copy()  # same position: range 0
+        one = closest_approach(own_p, own_v, tgt_p, tgt_v)
+        rows = closest_approach(own_p[None], own_v[None], tgt_p[None], tgt_v[None])
+        for single, vector in zip(one, rows, strict=True):
+            assert np.shape(single) == ()
+            assert float(single) == float(vector[0])

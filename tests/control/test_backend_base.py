@@ -149,6 +149,14 @@ def test_names_and_rescue_options_come_from_the_registry() -> None:
     assert rescue_options("ipopt") is None  # converges every solve: no rescue
 
 
+def test_the_qp_tolerance_goes_only_to_a_backend_that_solves_qps() -> None:
+    from vesselmpc.control.backends import main_options
+
+    assert main_options("acados", 1e-4) == {"qp_tol": 1e-4}
+    assert main_options("ipopt", 1e-4) == {}  # no QP: the setting means nothing there
+    assert main_options("acados", None) == {}
+
+
 def test_schema_rejects_an_unknown_backend_listing_the_registry() -> None:
     from pydantic import ValidationError
 

@@ -174,14 +174,18 @@ def test_extra_iterations_while_the_plan_is_far_from_its_dynamics(gap: float) ->
                 or counting.calls == schedule.max_iterations_per_step)
 
 
-@pytest.mark.parametrize("restart", [True, False])
-def test_a_new_plan_restarts_the_iterate_from_the_reference(restart: bool) -> None:
+@pytest.mark.parametrize(("restart", "iterations", "gap"),
+                         [(True, 1, 0.0), (True, 10, 0.0), (True, 10, 0.5), (False, 1, 0.5)])
+def test_a_new_plan_restarts_the_iterate_from_the_reference(restart: bool, iterations: int,
+                                                            gap: float) -> None:
     """The planner's new decision (``restart_from_reference``): the next step starts its
-    iterate from the new reference and makes ``warmup_iterations`` solver calls, so its
-    plan is near its dynamics and follows the new reference, not the old plan;
-    ``restart_on_plan = False`` keeps the one real-time iteration."""
+    iterate from the new reference and makes up to ``restart_iterations`` solver calls,
+    stopping once the plan is within ``restart_gap`` of its own dynamics, so its plan
+    follows the new reference, not the old plan; ``restart_on_plan = False`` keeps the
+    one real-time iteration from the old plan."""
     counting = CountingBackend(make_backend("acados", DESC))
-    schedule = SolveSchedule(warmup_iterations=10, restart_on_plan=restart)
+    schedule = SolveSchedule(warmup_iterations=10, restart_iterations=iterations,
+                             restart_gap=gap, restart_on_plan=restart)
     ctl = NMPCController(DESC, counting, reference(), schedule=schedule)
     x = _warm_up(ctl)
     # a new plan: from where the ship is, 90 deg to port (the planner's reference
@@ -192,14 +196,18 @@ def test_a_new_plan_restarts_the_iterate_from_the_reference(restart: bool) -> No
     counting.calls = 0
     step = ctl.step(20.0, x)
     assert step.solution.success
-    if restart:
-        assert counting.calls == schedule.warmup_iterations
-        assert _position_gap(step.solution) < 1.0
-    else:
+    if not restart:
         assert counting.calls == 1
-        assert _position_gap(step.solution) > 5.0  # measured 61 m
-    # with the restart the plan ends on the new heading (-45 deg; measured -45), without
-    # it 33 deg short of it (-12)
+    elif gap == 0.0:
+        assert counting.calls == iterations
+    else:  # a 90 deg turn: one call leaves a 29 m gap, so the restart goes on
+        assert 1 < counting.calls <= iterations
+    # measured: 0.0 m after ten calls, 29 m after one (linearised about the reference,
+    # not yet on its dynamics), 61 m from the old plan
+    left = _position_gap(step.solution)
+    assert left < max(gap, 1.0) if iterations == 10 else left > 5.0
+    # with the restart the plan ends on the new heading (-45 deg; measured -45 after one
+    # call and after ten), without it 33 deg short of it (-12)
     error = abs(float(np.angle(np.exp(1j * (step.solution.X[-1, 2] + np.pi / 4)))))
     assert (error < np.radians(5.0)) == restart
     # the restart is for one step only

@@ -385,3 +385,48 @@ def test_every_failed_qp_is_counted_in_its_step() -> None:
     assert counts[FIRST_BAD] >= 1 and counts[FIRST_BAD + 2] >= 1
     assert sum(counts) == counts[FIRST_BAD] + counts[FIRST_BAD + 2] == ctl.qp_failures
     assert steps[FIRST_BAD].rescued and not steps[FIRST_BAD].fallback
+
+
+class SlowFaulty(Faulty):
+    """:class:`Faulty` whose every call also takes ``delay`` s, counted."""
+
+    def __init__(self, inner: Any, fault: str, bad_steps: set[int], delay: float) -> None:
+        super().__init__(inner, fault, bad_steps)
+        self.delay = delay
+        self.calls = 0
+
+    def _apply(self, result: SolveResult) -> Any:
+        import time
+
+        if self.step in self.bad_steps:
+            time.sleep(self.delay)
+            self.calls += 1
+        return super()._apply(result)
+
+
+def test_step_budget_stops_the_extra_iterations_and_the_rescue() -> None:
+    """With ``step_budget_ms`` a step whose plan keeps violating a domain stops
+    iterating once the budget is spent and skips the rescue: the best plan at hand is
+    used and the step counted (a rescue timeout); without the budget the same step
+    makes every extra iteration and runs the rescue."""
+    from vesselmpc.control.controller import SolveSchedule
+
+    counts = {}
+    for budget in (None, 12.0):
+        backend = SlowFaulty(make_backend("acados", DESC), "unsafe", {FIRST_BAD}, delay=0.005)
+        rescue = SlowUnsafe(make_backend("acados", DESC, **(rescue_options("acados") or {})),
+                            delay=0.005)
+        schedule = SolveSchedule(step_budget_ms=budget, max_iterations_per_step=10,
+                                 rescue_budget_ms=10_000.0, rescue_max_iterations=20)
+        ctl = NMPCController(DESC, backend, reference(), rescue=rescue, schedule=schedule)
+        step = run(ctl, FIRST_BAD + 1, [backend, rescue])[FIRST_BAD]
+        counts[budget] = (backend.calls, rescue.calls, ctl.rescue_timeouts, step)
+    calls, rescue_calls, timeouts, step = counts[None]
+    assert calls == 10 and rescue_calls >= 10 and timeouts == 0 and step.rescued
+    calls, rescue_calls, timeouts, step = counts[12.0]
+    # 5 ms calls against 12 ms: two or three real-time calls, then no rescue at all
+    assert 2 <= calls <= 3 and rescue_calls == 0
+    assert timeouts == 1 and step.rescue_timeout and not step.rescued
+    assert "step budget spent" in step.solution.message
+    assert step.solution.constraint_slack == 5.0  # the plan at hand, flagged
+    assert not step.fallback and np.all(np.isfinite(step.tau))

@@ -191,8 +191,9 @@ def test_slots_follow_a_detected_turn_as_the_planner_predicts_it() -> None:
             row = np.array([*track.position, *track.velocity, track.heading])
             planner_m = planner_motion.observe(t, row[None, :])[0]
         # the same reports give the NMPC's slots the planner's estimate
-        assert slots.manoeuvres["T1"].turn_rate == pytest.approx(planner_m.turn_rate,
-                                                                 abs=1e-12)
+        slot_m = slots.manoeuvre("T1")
+        assert slot_m is not None
+        assert slot_m.turn_rate == pytest.approx(planner_m.turn_rate, abs=1e-12)
         assert planner_m.turn_rate > settings.turn_rate_threshold
         slot = filled(slots, desc, t=t)[:, desc.layout.target(0)]
         times = np.arange(13) * 5.0
@@ -234,5 +235,6 @@ def test_straight_targets_keep_the_constant_velocity_slots_exactly() -> None:
         with_motion.update(t, OWN, [track])
         without.update(t, OWN, [track])
         assert np.array_equal(filled(with_motion, desc, t), filled(without, desc, t))
-    assert with_motion.manoeuvres["T1"].straight
-    assert without.manoeuvres == {}
+    m = with_motion.manoeuvre("T1")
+    assert m is not None and m.straight
+    assert without.manoeuvre("T1") is None

@@ -101,3 +101,12 @@ def test_controlled_target_hands_the_own_ship_to_its_planner() -> None:
     along = (moved[0] - start[0]) * math.cos(course) + (moved[1] - start[1]) * math.sin(course)
     assert along == pytest.approx(5.0 * 5.58, rel=0.05)
     assert target.track(5.0).domain == Domain.circle(40.0)
+
+
+@pytest.mark.acados
+def test_a_bad_qp_tolerance_is_refused_before_any_build() -> None:
+    from vesselmpc.control.backends import make_backend
+
+    scenario = load_scenario(scenario_dir() / "multi_target.toml")
+    with pytest.raises(ConfigError, match=r"backend\.qp_tol"):
+        make_backend("acados", build_description(scenario), qp_tol=-1.0)

@@ -11,12 +11,20 @@ from vesselmpc.sim.loader import validate_scenario
 
 
 @pytest.mark.parametrize("domain", ["circle", "ellipse"])
-def test_thirty_targets_share_ten_slots(domain: str) -> None:
-    sc = validate_scenario(scale_scenario(domain, 30))
+@pytest.mark.parametrize(("mode", "slots"), [("source", 10), ("planned", 5)])
+def test_thirty_targets_share_the_modes_slots(domain: str, mode: str, slots: int) -> None:
+    sc = validate_scenario(scale_scenario(domain, 30, mode))
     assert len(sc.targets) == 30 and len({t.id for t in sc.targets}) == 30
-    assert sc.collision is not None
-    assert sc.collision.build(30).max_targets == sc.collision.max_slots == 10
-    assert sc.collision.build(5).max_targets == 5  # fewer targets: one slot each
+    assert sc.collision is not None and sc.collision.max_slots is None
+    assert sc.collision.build(30).max_targets == sc.collision.slot_cap == slots
+    assert sc.collision.build(3).max_targets == 3  # fewer targets: one slot each
+
+
+def test_max_slots_set_in_the_file_wins_over_the_modes_default() -> None:
+    raw = scale_scenario("circle", 30, "planned")
+    raw["collision"]["max_slots"] = 12
+    sc = validate_scenario(raw)
+    assert sc.collision is not None and sc.collision.build(30).max_targets == 12
 
 
 def test_targets_meet_the_route_inside_the_run() -> None:
@@ -45,11 +53,12 @@ def test_growth_fit_of_linear_medians() -> None:
 
 
 def _run_figures(targets: int, p99: float, peak: float, violations: int = 0,
-                 collision: bool = False) -> dict:  # type: ignore[type-arg]
+                 collision: bool = False, planner_ms: float = 0.0) -> dict:  # type: ignore[type-arg]
     timing = {"median": 1.0, "p99": p99, "max": peak}
+    both = {"median": 1.0 + planner_ms, "p99": p99 + planner_ms, "max": peak + planner_ms}
     return {"targets": targets, "controller_step_ms": timing,
-            "controller_step_cpu_ms": timing, "domain_violations": violations,
-            "collision": collision, "fallback_steps": 0}
+            "controller_step_cpu_ms": timing, "step_with_planner_ms": both,
+            "domain_violations": violations, "collision": collision, "fallback_steps": 0}
 
 
 def test_acceptance_applies_issue_13_bounds() -> None:
@@ -63,3 +72,7 @@ def test_acceptance_applies_issue_13_bounds() -> None:
     assert slow["runs"]["ellipse_10"]["max_wall"]
     unsafe = acceptance({"runs": {"circle_30": _run_figures(30, 5.0, 20.0, violations=3)}})
     assert not unsafe["passed"] and not unsafe["runs"]["circle_30"]["domain_violations"]
+    # the step plus the planner of its sample is held to the same bounds, and reported
+    planned = acceptance({"runs": {"circle_10": _run_figures(10, 9.0, 45.0, planner_ms=4.0)}})
+    assert planned["passed"]
+    assert planned["with_planner"]["circle_10"] == {"p99": False, "max": True}

@@ -29,6 +29,7 @@ from typing import Any
 from vesselmpc.control.backends import (
     SolverBackend,
     available_backends,
+    main_options,
     make_backend,
     register_backend,
     rescue_options,
@@ -68,6 +69,7 @@ def _factory(base: str) -> Any:
         return backend
 
     make.rescue_options = rescue_options(base)  # type: ignore[attr-defined]
+    make.accepts_qp_tolerance = bool(main_options(base, 1.0))  # type: ignore[attr-defined]
     return make
 
 

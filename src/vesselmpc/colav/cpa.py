@@ -31,6 +31,10 @@ def closest_approach(own_position: ArrayLike, own_velocity: ArrayLike,
                      target_position: ArrayLike, target_velocity: ArrayLike,
                      min_relative_speed: float = 1e-9) -> ClosestApproach:
     """DCPA/TCPA of constant-velocity pairs; inputs broadcast over ``(..., 2)`` (m, m/s)."""
+    pairs = [_pair(a) for a in (own_position, own_velocity, target_position, target_velocity)]
+    if all(pairs):
+        (on, oe), (vn, ve), (tn, te), (tvn, tve) = pairs
+        return _closest_approach_pair(on, oe, vn, ve, tn, te, tvn, tve, min_relative_speed)
     r = np.asarray(target_position, dtype=float) - np.asarray(own_position, dtype=float)
     w = np.asarray(target_velocity, dtype=float) - np.asarray(own_velocity, dtype=float)
     r, w = np.broadcast_arrays(r, w)
@@ -42,6 +46,29 @@ def closest_approach(own_position: ArrayLike, own_velocity: ArrayLike,
     rng = np.hypot(r[..., 0], r[..., 1])
     rate = np.where(rng > 0.0, rw / np.where(rng > 0.0, rng, 1.0), 0.0)
     return ClosestApproach(np.hypot(at_cpa[..., 0], at_cpa[..., 1]), tcpa, rng, rate)
+
+
+def _pair(value: ArrayLike) -> list[float]:
+    """``[a, b]`` of a float64 array of shape (2,), else an empty list."""
+    if isinstance(value, np.ndarray) and value.shape == (2,) and value.dtype == np.float64:
+        return list(value.tolist())
+    return []
+
+
+def _closest_approach_pair(on: float, oe: float, vn: float, ve: float, tn: float, te: float,
+                           tvn: float, tve: float,
+                           min_relative_speed: float) -> ClosestApproach:
+    """One pair in Python floats: the same operations in the same order as the
+    vectorised form (so the same results), without numpy's per-call overhead (one
+    pair is the common call, once per target and step)."""
+    rn, re, wn, we = tn - on, te - oe, tvn - vn, tve - ve
+    w2 = wn * wn + we * we
+    rw = rn * wn + re * we
+    tcpa = -rw / w2 if w2 > min_relative_speed**2 else 0.0
+    rng = np.hypot(rn, re)
+    rate = rw / rng if rng > 0.0 else 0.0
+    return ClosestApproach(np.asarray(np.hypot(rn + wn * tcpa, re + we * tcpa)),
+                           np.asarray(tcpa), np.asarray(rng), np.asarray(rate))
 
 
 def lateral_offset_at_cpa(own_position: ArrayLike, own_velocity: ArrayLike, own_heading: ArrayLike,

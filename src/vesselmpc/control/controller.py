@@ -72,6 +72,16 @@ class SolveSchedule(Strict):
     Attributes:
         warmup_iterations: solver calls at the first step (the real-time iteration
             needs a few to converge from a cold start).
+        restart_iterations: solver calls of a step that restarts from the planner's
+            new manoeuvre (``restart_on_plan``), at most.
+        restart_gap: m; the restart stops before ``restart_iterations`` once its plan
+            keeps the domains and lies within this of its own dynamics (the largest
+            multiple-shooting gap in position), 0: always every call. 0.5 (the
+            default): most restarts need one or two calls (ten, always, set the step
+            time's tail in dense traffic); a sharp new manoeuvre still gets the calls
+            it needs, where a fixed one to three calls let ``random_200`` runs 63 and
+            126 or ``multi_target`` through AIS come out differently
+            (docs/planning.md).
         iterations_per_step: solver calls per step after the first (1: the pure
             real-time iteration; more converge further in strongly nonlinear
             situations such as close-quarters encounters, at a proportional cost).
@@ -99,13 +109,23 @@ class SolveSchedule(Strict):
             (``rescue_timeouts``) when the budget ran out first.
         restart_on_plan: a new decision of the COLREGs planner (planned mode:
             :meth:`NMPCController.restart_from_reference`) restarts the iterate from
-            the planned manoeuvre, with ``warmup_iterations`` solver calls. One
+            the planned manoeuvre, with up to ``restart_iterations`` solver calls. One
             Gauss-Newton step per sample is exact only near the previous plan; the
             hard domain rows, linearised about the old plan, kept its side of a
             target: in random_200 run 63 the plan altered 30 deg to starboard for a
             stand-on target crossing from port, the iterate went on passing astern of
             it and the ship turned 75 deg to port (rule 17(c)). False: the pure
             real-time iteration (no effect without a planner).
+        step_budget_ms: wall time of the whole step, ms (None: no limit, the
+            default, so that simulations repeat exactly whatever the machine's load).
+            From the second step on (the first one's warm-up is the start-up, not
+            the loop), once it is spent the step makes no more extra real-time
+            iterations and the rescue stops after its current chunk (or does not
+            start); the best plan at hand is used and the step is counted as a
+            rescue timeout when a domain is still violated. The worst step is then
+            the budget plus one solver call or one rescue chunk: set
+            ``rescue_chunk_iterations`` (1 for the tightest bound) for a real-time
+            loop (docs/benchmarks.md).
         rescue_max_iterations: the rescue's SQP iterations in one step, at most.
         rescue_chunk_iterations: SQP iterations per rescue call (0: one call of the
             rescue solver's own limit, 30, so that the budget cannot stop it: the
@@ -115,9 +135,12 @@ class SolveSchedule(Strict):
     """
 
     warmup_iterations: Annotated[int, Field(ge=1, le=100)] = 10
+    restart_iterations: Annotated[int, Field(ge=1, le=100)] = 10
+    restart_gap: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.5
     iterations_per_step: Annotated[int, Field(ge=1, le=50)] = 1
     max_iterations_per_step: Annotated[int, Field(ge=1, le=50)] = 4
     rescue_budget_ms: Annotated[float, Field(gt=0.0, le=10_000.0)] = 250.0
+    step_budget_ms: Annotated[float, Field(gt=0.0, le=10_000.0)] | None = None
     rescue_max_iterations: Annotated[int, Field(ge=1, le=500)] = 30
     rescue_chunk_iterations: Annotated[int, Field(ge=0, le=30)] = 0
     max_shooting_gap: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
@@ -319,6 +342,9 @@ class NMPCController:
         domain; handed to the planner. Targets without a planner are an error.
         """
         start = time.perf_counter()
+        budget = self.schedule.step_budget_ms
+        # the first step's warm-up (before the loop runs) is not held to the budget
+        deadline = math.inf if budget is None or not self._started else start + budget * 1e-3
         qp_before, timeouts = self.qp_failures, self.rescue_timeouts
         targets = _checked_targets(targets)
         state = self._check_measurement(float(t), x)
@@ -346,13 +372,19 @@ class NMPCController:
             restart = False
             solution = self._call(self.backend.solve, state, params)
         calls = 1
-        planned = (plan.warmup_iterations if not self._started or restart
-                   else plan.iterations_per_step)
+        planned = (plan.warmup_iterations if not self._started
+                   else plan.restart_iterations if restart else plan.iterations_per_step)
         while solution.success and calls < max(planned, plan.max_iterations_per_step):
             # beyond the planned calls, iterate only while the plan violates a domain
             # or is far from its own dynamics (a poor linearisation)
             if (calls >= planned and solution.constraint_slack <= self.slack_tolerance
                     and not self._gapped(solution, params)):
+                break
+            if (restart and plan.restart_gap > 0.0 and solution.finite
+                    and solution.constraint_slack <= self.slack_tolerance
+                    and self._shooting_gap(solution, params) <= plan.restart_gap):
+                break  # the restarted plan is on its own dynamics: converged enough
+            if time.perf_counter() >= deadline:  # the rescue below counts what is left
                 break
             again = self._call(self.backend.solve_again, state, params)
             if not again.success:
@@ -365,7 +397,7 @@ class NMPCController:
         self._started = True
         rescued = False
         if self.rescue is not None and self._needs_rescue(solution):
-            solution, rescued = self._rescue(state, params, solution, self.rescue)
+            solution, rescued = self._rescue(state, params, solution, self.rescue, deadline)
         violation = self._bound_violation(solution.u0)
         good = solution.success and solution.finite and violation <= 1e-6
         last_resort = boxed_in = False
@@ -432,6 +464,12 @@ class NMPCController:
         limit = self.schedule.max_shooting_gap
         if limit <= 0.0 or not solution.finite:
             return False
+        return self._shooting_gap(solution, params) > limit
+
+    def _shooting_gap(self, solution: SolveResult, params: FloatArray) -> float:
+        """The plan's largest multiple-shooting gap in position, m: how far some stage
+        lies from where the model takes the previous stage under the plan's input
+        (0 for a plan of another state size: a lagged model's)."""
         if self._dynamics is None:
             symbolic = getattr(self.backend, "symbolic", None)
             if not isinstance(symbolic, SymbolicOcp):
@@ -442,7 +480,7 @@ class NMPCController:
         X = np.asarray(solution.X, dtype=float)
         U = np.asarray(solution.U, dtype=float) / self._scale
         if X.shape[1] != d.n_states:
-            return False
+            return 0.0
         if d.input_rates:  # each stage's solver state carries its predecessor's input
             previous = np.vstack([params[:1, self.layout.U_PREV], U[:-1]])
             X_solver = np.hstack([X[:-1], previous])
@@ -450,7 +488,7 @@ class NMPCController:
             X_solver = X[:-1]
         ahead = np.asarray(self._dynamics(X_solver.T, U.T, params[:-1].T), dtype=float)
         gap = np.hypot(ahead[_X] - X[1:, _X], ahead[_Y] - X[1:, _Y])
-        return bool(np.max(gap) > limit)
+        return float(np.max(gap))
 
     def _failed(self, message: str) -> SolveResult:
         """A failed result of the problem's shapes (NaN plan), for logging."""
@@ -489,7 +527,7 @@ class NMPCController:
                 or solution.constraint_slack > self.slack_tolerance)
 
     def _rescue(self, state: FloatArray, params: FloatArray, solution: SolveResult,
-                rescue: SolverBackend) -> tuple[SolveResult, bool]:
+                rescue: SolverBackend, deadline: float = math.inf) -> tuple[SolveResult, bool]:
         """Converge the step with the rescue solver, from the best plan at hand.
 
         Used when the real-time iteration ends with a plan that violates a domain or
@@ -505,8 +543,13 @@ class NMPCController:
         best of its plans (smallest domain violation; of those keeping the domains,
         the latest) is taken when it is
         finite and keeps the domains better than the real-time iteration's; the main
-        solver then continues from it.
+        solver then continues from it. ``deadline`` (``time.perf_counter`` s): the
+        step's budget; spent already, the rescue does not start (a timeout).
         """
+        if time.perf_counter() >= deadline:
+            self.rescue_timeouts += 1
+            solution.message = f"{solution.message}; step budget spent before the rescue"
+            return solution, False
         previous = self._shifted_plan()
         if solution.success and solution.finite:
             X, U = solution.X, solution.U
@@ -519,7 +562,7 @@ class NMPCController:
         except Exception as exc:  # a broken rescue leaves the step to the fallback
             solution.message = f"{solution.message}; rescue warm start raised {exc}"
             return solution, False
-        candidate = self._budgeted(rescue, state, params)
+        candidate = self._budgeted(rescue, state, params, deadline)
         usable = candidate.finite and self._bound_violation(candidate.u0) <= 1e-6
         better = (not solution.success or not solution.finite
                   or candidate.constraint_slack < solution.constraint_slack)
@@ -545,11 +588,12 @@ class NMPCController:
         return X, U
 
     def _budgeted(self, rescue: SolverBackend, state: FloatArray,
-                  params: FloatArray) -> SolveResult:
-        """The rescue's best plan within the time and iteration budget."""
+                  params: FloatArray, deadline: float = math.inf) -> SolveResult:
+        """The rescue's best plan within the time and iteration budget (and the
+        step's ``deadline``, ``time.perf_counter`` s)."""
         schedule = self.schedule
-        budget = schedule.rescue_budget_ms * 1e-3
         start = time.perf_counter()
+        budget = min(schedule.rescue_budget_ms * 1e-3, deadline - start)
         best = chunk = self._call(rescue.solve_again, state, params)
         iterations, spent = max(1, chunk.iterations), chunk.solve_time
         while True:

@@ -18,6 +18,7 @@ bounded by design whatever the traffic. Each step:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -74,16 +75,23 @@ def priority(own_position: FloatArray, own_velocity: FloatArray, own_max_speed: 
     ``own_max_speed`` (m/s) is the fastest own ship can go during the horizon (the
     screening bound); ``own_velocity`` (NED, m/s) its present velocity (the ordering).
     """
-    rel = np.asarray(target.position, dtype=float) - np.asarray(own_position, dtype=float)
-    rng = float(np.hypot(rel[0], rel[1]))
-    target_speed = float(np.hypot(*target.velocity))
-    reach = rng - (own_max_speed + target_speed) * horizon
+    # plain floats: this runs for every target at every step
+    (pn, pe), (tn, te) = _pair(own_position), _pair(target.position)
+    (vn, ve), (tvn, tve) = _pair(own_velocity), _pair(target.velocity)
+    rn, re, wn, we = tn - pn, te - pe, tvn - vn, tve - ve
+    rng = math.hypot(rn, re)
+    reach = rng - (own_max_speed + math.hypot(tvn, tve)) * horizon
     reachable = reach <= target.reach
-    rel_v = np.asarray(target.velocity, dtype=float) - np.asarray(own_velocity, dtype=float)
-    vv = float(rel_v @ rel_v)
-    tcpa = 0.0 if vv < 1e-12 else float(np.clip(-(rel @ rel_v) / vv, 0.0, horizon))
-    dcpa = float(np.hypot(*(rel + rel_v * tcpa)))
+    vv = wn * wn + we * we
+    tcpa = 0.0 if vv < 1e-12 else min(max(-(rn * wn + re * we) / vv, 0.0), horizon)
+    dcpa = math.hypot(rn + wn * tcpa, re + we * tcpa)
     return Priority(reachable, dcpa - target.reach, tcpa, rng)
+
+
+def _pair(value: FloatArray) -> tuple[float, float]:
+    array = value if isinstance(value, np.ndarray) else np.asarray(value, dtype=float)
+    first, second = array.reshape(2).tolist()
+    return float(first), float(second)
 
 
 def select_slots(own_position: FloatArray, own_velocity: FloatArray, own_max_speed: float,

@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 from vesselmpc.colav.colregs import ColregsConfig, ColregsTracker, Situation
 from vesselmpc.colav.domains import Domain, DomainPair, DomainShape
 from vesselmpc.colav.track import TargetTrack
-from vesselmpc.control.ocp import OcpDescription, TargetField
+from vesselmpc.control.ocp import N_TARGET_FIELDS, OcpDescription, TargetField
 from vesselmpc.conventions import StateIndex, velocity_ned, wrap_angle
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning.robust import RobustMargin
@@ -123,7 +123,8 @@ class CollisionAvoidance:
         self._t = float("nan")
         self.target_motion = target_motion
         self._motion: dict[str, TargetMotion] = {}
-        self.manoeuvres: dict[str, Manoeuvre] = {}
+        self._estimates: dict[str, Manoeuvre] = {}
+        self._unused: FloatArray | None = None
 
     # -- per step ------------------------------------------------------------------
     def update(self, t: float, own_state: FloatArray,
@@ -163,15 +164,27 @@ class CollisionAvoidance:
         return self.state
 
     def _observe_motion(self, t: float) -> None:
-        """Feed the reports of ``t`` (s) to every target's rate-of-turn estimate."""
+        """Feed the reports of ``t`` (s) to every target's rate-of-turn history; the
+        estimate is made for the targets that get a slot (:meth:`manoeuvre`)."""
         if self.target_motion is None:
             return
-        self.manoeuvres = {}
+        self._estimates = {}
         for track in self._tracks:
             motion = self._motion.get(track.id)
             if motion is None:
                 motion = self._motion[track.id] = TargetMotion(1, self.target_motion)
-            self.manoeuvres[track.id] = motion.observe(t, [_row(track)])[0]
+            motion.record(t, [_row(track)])
+
+    def manoeuvre(self, target_id: str) -> Manoeuvre | None:
+        """The estimated manoeuvre of a target reported in the last update (None
+        without turn estimates or for an unknown id)."""
+        motion = self._motion.get(target_id)
+        if self.target_motion is None or motion is None:
+            return None
+        m = self._estimates.get(target_id)
+        if m is None:
+            m = self._estimates[target_id] = motion.estimate(0)
+        return m
 
     def predict(self, track: TargetTrack,
                 dt: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -182,7 +195,7 @@ class CollisionAvoidance:
         The velocity at stage ``k < T - 1`` is the chord to stage ``k + 1`` (the OCP
         moves the target along it between nodes); the heading turns with the course.
         """
-        m = self.manoeuvres.get(track.id)
+        m = self.manoeuvre(track.id)
         n = dt.shape[0]
         if m is None or m.straight or self.target_motion is None:
             return (track.predict(dt), np.tile(track.velocity, (n, 1)),
@@ -260,16 +273,9 @@ class CollisionAvoidance:
         params[0, lay.NODE_CHECK] = 0.0
         own_a, own_b = self.own_domain.axes
         params[:, lay.OWN_SIZE] = (own_a, own_b)
-        for slot in range(lay.n_target_slots):
-            block = params[:, lay.target(slot)]
-            block[:] = 0.0
-            block[:, TargetField.NORTH] = _FAR * (slot + 1)
-            block[:, TargetField.EAST] = _FAR
-            block[:, TargetField.SIZE_1] = 1.0
-            block[:, TargetField.SIZE_2] = 1.0
-            block[:, TargetField.SIDE_OFFSET] = 1.0
-            block[:, TargetField.ASTERN_OFFSET] = 1.0
-            params[:, lay.target(slot)] = block
+        slots = slice(lay.TARGETS_START,
+                      lay.TARGETS_START + N_TARGET_FIELDS * lay.n_target_slots)
+        params[:, slots] = self._unused_slots(params.shape[0])
         if not self._tracks:
             return
         dt = stage_times - self._t
@@ -305,6 +311,20 @@ class CollisionAvoidance:
                 # astern of the target's stern tip by own half-beam twice over
                 block[:, TargetField.ASTERN_OFFSET] = a + 2.0 * own_b
             params[:, sl] = block
+
+    def _unused_slots(self, stages: int) -> FloatArray:
+        """Every target slot unused, ``(stages, N_TARGET_FIELDS * slots)``: far away
+        (each slot elsewhere), all rows off, offsets 1 m (the rows divide by them)."""
+        if self._unused is None or self._unused.shape[0] != stages:
+            fields = np.zeros(N_TARGET_FIELDS)
+            fields[[TargetField.SIZE_1, TargetField.SIZE_2, TargetField.SIDE_OFFSET,
+                    TargetField.ASTERN_OFFSET]] = 1.0
+            fields[TargetField.EAST] = _FAR
+            n = self.layout.n_target_slots
+            block = np.tile(fields, (stages, n)).reshape(stages, n, N_TARGET_FIELDS)
+            block[:, :, TargetField.NORTH] = _FAR * np.arange(1, n + 1)
+            self._unused = block.reshape(stages, n * N_TARGET_FIELDS)
+        return self._unused
 
     def codes(self) -> list[int]:
         """Situation codes of the last step (index into :data:`SITUATION_LABELS`)."""

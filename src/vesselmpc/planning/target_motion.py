@@ -158,8 +158,19 @@ class TargetMotion:
     def observe(self, t: float, rows: ArrayLike) -> list[Manoeuvre]:
         """Take the reports ``[north, east, v_north, v_east, heading]`` (one per target)
         at time ``t`` (s) and return every target's estimated manoeuvre."""
+        self.record(t, rows)
+        self.manoeuvres = [self._estimate(h) for h in self._hist]
+        return self.manoeuvres
+
+    def estimate(self, k: int) -> Manoeuvre:
+        """Target ``k``'s manoeuvre from the reports recorded so far (what
+        :meth:`observe` returns for it; :attr:`manoeuvres` is not updated)."""
+        return self._estimate(self._hist[k])
+
+    def record(self, t: float, rows: ArrayLike) -> None:
+        """Take the reports of time ``t`` (s) as :meth:`observe` does, without
+        estimating (:meth:`estimate` then gives a target's manoeuvre on demand)."""
         s = self.settings
-        out = []
         for h, row in zip(self._hist, np.asarray(rows, dtype=float), strict=True):
             speed = float(math.hypot(row[2], row[3]))
             if h.times and t < h.times[-1] - 1e-9:  # time went back: start again
@@ -167,9 +178,8 @@ class TargetMotion:
             elif h.times and t <= h.times[-1] + 1e-9:  # the same time: the newer report
                 h.times.pop()
                 h.courses.pop()
-            if speed < s.min_speed:  # no course: no turn estimate
+            if speed < s.min_speed:  # no course: no turn estimate (too few reports)
                 h.clear()
-                out.append(Manoeuvre())
                 continue
             course = math.atan2(row[3], row[2])
             if h.courses:  # unwrapped against the last report
@@ -179,9 +189,6 @@ class TargetMotion:
             while h.times[0] < t - s.window - 1e-9:
                 h.times.popleft()
                 h.courses.popleft()
-            out.append(self._estimate(h))
-        self.manoeuvres = out
-        return out
 
     def _estimate(self, h: _History) -> Manoeuvre:
         s = self.settings

@@ -15,7 +15,12 @@ import numpy as np
 
 from vesselmpc.ais.link import AisLink, SimulatedTarget, link_ships
 from vesselmpc.colav.domains import Domain, DomainShape
-from vesselmpc.control.backends import DEFAULT_BACKEND, make_backend, rescue_options
+from vesselmpc.control.backends import (
+    DEFAULT_BACKEND,
+    main_options,
+    make_backend,
+    rescue_options,
+)
 from vesselmpc.control.controller import NMPCController, SolveSchedule, TargetPlanner
 from vesselmpc.control.ocp import CollisionSettings, OcpDescription
 from vesselmpc.environment import (
@@ -188,7 +193,9 @@ def build_controller(scenario: schema.Scenario, description: OcpDescription, bac
     if scenario.chart is not None and "boxed_in_steps" not in safe.model_fields_set:
         # with a chart the fail-safe when boxed in is on (docs/charts.md, "Fail-safe")
         safe = safe.model_copy(update={"boxed_in_steps": 3})
-    return NMPCController(description, make_backend(backend, description), reference,
+    tolerance = scenario.controller.qp_tolerance
+    main = make_backend(backend, description, **main_options(backend, tolerance))
+    return NMPCController(description, main, reference,
                           observer=observer,
                           schedule=SolveSchedule.model_validate(
                               c.model_dump(include=set(SolveSchedule.model_fields))),

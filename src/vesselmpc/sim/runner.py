@@ -282,7 +282,7 @@ def _planner_row(track: TargetTrack | None, i: int) -> list[float]:
 
 def _planner_log(planner: ScenarioPlanner) -> dict[str, Any]:
     """The planner's decisions (only where the behaviour or reason changed), its labels
-    and its compute time per step (s: wall and CPU)."""
+    and its compute time per step (s: wall and CPU) with the step times (s)."""
     changes = []
     last: tuple[float, float, str] | None = None
     for d in planner.decisions:
@@ -291,6 +291,7 @@ def _planner_log(planner: ScenarioPlanner) -> dict[str, Any]:
             changes.append(d.record())
             last = key
     return {"decisions": changes, "labels": planner.history(),
+            "t": [d.t for d in planner.decisions],
             "compute_time": [d.compute_time for d in planner.decisions],
             "cpu_time": [d.cpu_time for d in planner.decisions],
             "course": [d.course for d in planner.decisions],

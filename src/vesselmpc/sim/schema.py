@@ -360,10 +360,15 @@ class ControllerConfig(SolveSchedule):
     ``safe_action`` is what the controller does once a run of failed solves has used up
     the previous plan; ``envelope`` is the manoeuvring envelope in the OCP (on by
     default; ``enabled = false`` is the source's unconstrained setting, which the
-    shipped source scenarios select).
+    shipped source scenarios select). ``qp_tolerance`` is the QP solver's tolerance in
+    the real-time iteration (acados/HPIPM; ignored by IPOPT, which has no QP; None:
+    HPIPM's own). 1e-4 cuts the interior-point iterations per QP from 13 to 8 with
+    ten targets, but it is not the default: any explicit tolerance, 1e-6 too, let
+    ``random_200`` run 63 reach 10.7 m/s (docs/benchmarks.md).
     """
 
     backend: BackendName = DEFAULT_BACKEND
+    qp_tolerance: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
     horizon: Horizon = Horizon()
     weights: WeightsConfig = WeightsConfig()
     scaling: InputScaling = InputScaling()
@@ -461,6 +466,11 @@ class PlannerConfig(Strict):
         return self
 
 
+DEFAULT_SLOTS = {"planned": 5, "source": 10}
+"""``collision.max_slots`` when the scenario does not set it, by ``collision.mode``."""
+
+
+
 class CollisionConfig(Strict):
     """Collision avoidance: the planner above the NMPC and the NMPC's domains (chapter 7).
 
@@ -474,7 +484,11 @@ class CollisionConfig(Strict):
     circles and 3 for ellipses. ``safety_distance`` is D_s between the domains (m).
     ``max_slots`` caps the target slots of the generated solver (the step's cost is
     bounded whatever the traffic): the most urgent of the targets that can come
-    within reach during the horizon get them (:mod:`vesselmpc.planning.selection`);
+    within reach during the horizon get them (:mod:`vesselmpc.planning.selection`).
+    Its default depends on the mode: 10 in source mode, where the NMPC alone avoids
+    every target; 5 in planned mode, where the planner keeps every target clear and
+    the slots are the last line of defence against the most urgent ones (each slot
+    costs about a tenth of the QP with ten: docs/benchmarks.md);
     ``screening_speed`` (m/s) is the own ship's top speed assumed by that screening
     (keep it at or above what the ship can reach).
     """
@@ -485,7 +499,7 @@ class CollisionConfig(Strict):
     domain: Literal["circle", "ellipse"] = "circle"
     safety_distance: NonNegative = 20.0
     max_targets: TargetSlots | None = None
-    max_slots: TargetSlots = 10
+    max_slots: TargetSlots | None = None
     screening_speed: Positive = 10.0
     check_points: CheckPoints | None = None
     margin: NonNegative = _COLLISION.margin
@@ -496,6 +510,11 @@ class CollisionConfig(Strict):
     colregs: ColregsSection = ColregsSection()
     robust: RobustMargin = RobustMargin()
 
+    @property
+    def slot_cap(self) -> int:
+        """``max_slots``, or the mode's default (:data:`DEFAULT_SLOTS`)."""
+        return self.max_slots if self.max_slots is not None else DEFAULT_SLOTS[self.mode]
+
     def build(self, n_targets: int) -> CollisionSettings:
         """The OCP's collision settings for a scenario of ``n_targets`` targets."""
         shape = domains.DomainShape(self.domain)
@@ -504,7 +523,7 @@ class CollisionConfig(Strict):
             check_points = 1 if shape is domains.DomainShape.CIRCLE else 3
         return CollisionSettings(
             domain=shape,
-            max_targets=min(self.max_targets or max(1, n_targets), self.max_slots),
+            max_targets=min(self.max_targets or max(1, n_targets), self.slot_cap),
             check_points=check_points, margin=self.margin, hard_penalty=self.hard_penalty,
             colregs_penalty=self.colregs_penalty, min_surge_speed=self.min_surge_speed,
             ellipse_constraint=self.ellipse_constraint)

@@ -2,8 +2,9 @@
 
 One panel per domain shape: median, p99 and max of the controller step (ms, log axis;
 wall time, and the median and p99 of its CPU time) against the number of targets, the
-solver call's p99 and the least-squares line of the median, with the tracking step
-median of the same run as a reference line.
+solver call's p99, the p99 of the step plus the planner of its sample, the
+least-squares line of the median and issue 13's bounds (p99 and max at 10 and 30
+targets), with the tracking step median of the same run as a reference line.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from vesselmpc.benchmarks.scale import STEP_BOUNDS_MS
 from vesselmpc.viz.style import new_figure, save, styled
 
 
@@ -35,6 +37,12 @@ def plot_scale(result: dict[str, Any], path: str | Path) -> Path:
                     alpha=0.6, label=f"step CPU {key}")
         ax.plot(n, [f["solve_time_ms"]["p99"] for f in runs], "x-", color="0.5",
                 label="solver call p99")
+        if all("step_with_planner_ms" in f for f in runs):
+            ax.plot(n, [f["step_with_planner_ms"]["p99"] for f in runs], "d-.", color="C4",
+                    label="p99 with the planner")
+        for i, (targets, (p99, peak)) in enumerate(sorted(STEP_BOUNDS_MS.items())):
+            ax.plot([targets, targets], [p99, peak], "_", color="k", ms=14, mew=2,
+                    label="issue 13 bounds (p99, max)" if i == 0 else None)
         g = result["growth"][domain]
         ax.plot(n, g["intercept_ms"] + g["ms_per_target"] * n, "-", color="C0", alpha=0.4,
                 label=f"median fit: {g['ms_per_target']:.2f} ms/target")
@@ -42,6 +50,7 @@ def plot_scale(result: dict[str, Any], path: str | Path) -> Path:
         ax.set_yscale("log")
         ax.set_xlabel("targets")
         ax.set_title(f"{domain} domains")
-        ax.legend(fontsize="small")
+        ax.set_ylim(top=3000.0)  # room for the legend above the bounds
+        ax.legend(fontsize="x-small", loc="upper left", ncol=3)
     axes[0].set_ylabel("controller step, ms")
     return save(fig, Path(path))

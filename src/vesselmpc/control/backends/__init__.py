@@ -81,6 +81,16 @@ def register_backend(name: str, factory: BackendFactory,
         factory, "rescue_options", None)
 
 
+def main_options(name: str, qp_tolerance: float | None) -> dict[str, Any]:
+    """Options of backend ``name`` as the controller's real-time solver: the QP
+    tolerance for a backend that solves QPs (its factory's ``accepts_qp_tolerance``),
+    none for one that does not (IPOPT converges the NLP: the setting means nothing)."""
+    _load_builtin()
+    if qp_tolerance is None or not getattr(_REGISTRY.get(name), "accepts_qp_tolerance", False):
+        return {}
+    return {"qp_tol": qp_tolerance}
+
+
 def available_backends() -> list[str]:
     """Every registered name (shipped backends and wrappers such as ``cached:acados``)."""
     _load_builtin()

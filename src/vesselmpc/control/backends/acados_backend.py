@@ -13,6 +13,7 @@ import ctypes
 import hashlib
 import io
 import json
+import math
 import time
 from pathlib import Path
 from typing import Any, ClassVar
@@ -27,7 +28,7 @@ from vesselmpc.control.backends.cache import build_lock, cache_root
 from vesselmpc.control.ocp import OcpDescription
 from vesselmpc.control.problem import ConstraintRows
 from vesselmpc.control.result import SolveResult
-from vesselmpc.errors import ConfigError, SolverError, SolverUnavailableError
+from vesselmpc.errors import ConfigError, DimensionError, SolverError, SolverUnavailableError
 
 FloatArray = NDArray[np.float64]
 
@@ -72,9 +73,14 @@ class AcadosBackend(BackendBase):
             ``"BALANCE"`` on the collision-avoidance QPs, with the same closed loops in
             every shipped scenario), ``"BALANCE"``, ``"ROBUST"`` or ``"SPEED_ABS"``.
         cache_dir: where generated solvers are kept (default: the vesselmpc cache).
+        qp_tol: the QP solver's tolerances (stationarity, equalities, inequalities,
+            complementarity), set at run time (None: HPIPM's own for the mode). Looser
+            means fewer interior-point iterations per QP: 1e-4 takes the real-time
+            iteration's QP with ten targets from 13 to 8 (``controller.qp_tolerance``).
     """
 
     name = "acados"
+    accepts_qp_tolerance: ClassVar[bool] = True
     # a converging SQP with line search for the steps the real-time iteration leaves
     # with a violated domain (see NMPCController._rescue); each call makes at most
     # chunk_iterations iterations, continuing from the last, so that the controller
@@ -89,7 +95,7 @@ class AcadosBackend(BackendBase):
                  tol: float = 1e-8, tol_stat: float | None = None, qp_iter_max: int = 100,
                  qp_cond_steps: int | None = None, hpipm_mode: str = "SPEED",
                  cache_dir: str | Path | None = None,
-                 chunk_iterations: int | None = None) -> None:
+                 chunk_iterations: int | None = None, qp_tol: float | None = None) -> None:
         if nlp_solver not in _NLP_SOLVERS:
             raise ConfigError("backend.nlp_solver", f"must be one of {_NLP_SOLVERS}, "
                               f"got {nlp_solver!r}")
@@ -99,6 +105,8 @@ class AcadosBackend(BackendBase):
         if qp_solver not in _QP_SOLVERS:
             raise ConfigError("backend.qp_solver", f"must be one of {_QP_SOLVERS}, "
                               f"got {qp_solver!r}")
+        if qp_tol is not None and not (math.isfinite(qp_tol) and qp_tol > 0.0):
+            raise ConfigError("backend.qp_tol", f"must be a positive number, got {qp_tol!r}")
         super().__init__(description)
         self.options: dict[str, Any] = {"nlp_solver": nlp_solver, "qp_solver": qp_solver,
                                          "max_iter": int(max_iter), "tol": float(tol),
@@ -120,6 +128,18 @@ class AcadosBackend(BackendBase):
         root = Path(cache_dir) if cache_dir is not None else cache_root() / "acados"
         self.directory = root / self.model_name
         self._solver = self._load_or_build()
+        lib = self._solver.shared_lib
+        self._out_set = lib.ocp_nlp_out_set
+        self._out_set.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
+                                  ctypes.c_int, ctypes.c_char_p, ctypes.c_void_p]
+        self._dims_get = lib.ocp_nlp_dims_get_from_attr
+        self._dims_get.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
+                                   ctypes.c_int, ctypes.c_char_p]
+        self._dims_get.restype = ctypes.c_int
+        if qp_tol is not None:  # a run-time option: the generated code is the same
+            for name in ("qp_tol_stat", "qp_tol_eq", "qp_tol_ineq", "qp_tol_comp"):
+                self._solver.options_set(name, float(qp_tol))
+        self.qp_tol = qp_tol
         lib = self._solver.shared_lib
         self._update = getattr(lib, f"{self.model_name}_acados_custom_update")
         self._update.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_double), ctypes.c_int]
@@ -264,10 +284,24 @@ class AcadosBackend(BackendBase):
             # better from its own multipliers)
             self._solver.reset()
             self._dirty = False
-        for k in range(self.steps + 1):
-            self._solver.set(k, "x", X[k])
-        for k in range(self.steps):
-            self._solver.set(k, "u", U_scaled[k])
+        self._set_trajectory(b"x", X, self.steps + 1)
+        self._set_trajectory(b"u", U_scaled, self.steps)
+
+    def _set_trajectory(self, field: bytes, rows: FloatArray, stages: int) -> None:
+        """Stages ``0..stages-1`` of iterate ``field`` from the rows of ``rows``: acados'
+        ``ocp_nlp_out_set`` per stage, the dimension checked once (its Python ``set``
+        checks and converts at every stage: 1.5 ms for a warm start at N = 40)."""
+        solver = self._solver
+        data = np.ascontiguousarray(rows, dtype=np.float64)
+        width = int(self._dims_get(solver.nlp_config, solver.nlp_dims, solver.nlp_out, 0,
+                                   field))
+        if data.ndim != 2 or data.shape != (stages, width):
+            raise DimensionError(f"iterate {field.decode()}",
+                                 f"expected ({stages}, {width}), got {data.shape}")
+        base, stride = data.ctypes.data, data.strides[0]
+        for k in range(stages):
+            self._out_set(solver.nlp_config, solver.nlp_dims, solver.nlp_out, k, field,
+                          ctypes.c_void_p(base + k * stride))
 
     def _solve(self, x0: FloatArray, params: FloatArray, shift: bool) -> SolveResult:
         buf = self._set_buf
