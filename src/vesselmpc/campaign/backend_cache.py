@@ -28,8 +28,8 @@ from typing import Any
 
 from vesselmpc.control.backends import (
     SolverBackend,
+    accepts_qp_tolerance,
     available_backends,
-    main_options,
     make_backend,
     register_backend,
     rescue_options,
@@ -69,7 +69,7 @@ def _factory(base: str) -> Any:
         return backend
 
     make.rescue_options = rescue_options(base)  # type: ignore[attr-defined]
-    make.accepts_qp_tolerance = bool(main_options(base, 1.0))  # type: ignore[attr-defined]
+    make.accepts_qp_tolerance = accepts_qp_tolerance(base)  # type: ignore[attr-defined]
     return make
 
 

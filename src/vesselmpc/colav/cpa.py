@@ -31,10 +31,10 @@ def closest_approach(own_position: ArrayLike, own_velocity: ArrayLike,
                      target_position: ArrayLike, target_velocity: ArrayLike,
                      min_relative_speed: float = 1e-9) -> ClosestApproach:
     """DCPA/TCPA of constant-velocity pairs; inputs broadcast over ``(..., 2)`` (m, m/s)."""
-    pairs = [_pair(a) for a in (own_position, own_velocity, target_position, target_velocity)]
-    if all(pairs):
-        (on, oe), (vn, ve), (tn, te), (tvn, tve) = pairs
-        return _closest_approach_pair(on, oe, vn, ve, tn, te, tvn, tve, min_relative_speed)
+    own_p, own_v = as_pair(own_position), as_pair(own_velocity)
+    tgt_p, tgt_v = as_pair(target_position), as_pair(target_velocity)
+    if own_p is not None and own_v is not None and tgt_p is not None and tgt_v is not None:
+        return _closest_approach_pair(*own_p, *own_v, *tgt_p, *tgt_v, min_relative_speed)
     r = np.asarray(target_position, dtype=float) - np.asarray(own_position, dtype=float)
     w = np.asarray(target_velocity, dtype=float) - np.asarray(own_velocity, dtype=float)
     r, w = np.broadcast_arrays(r, w)
@@ -48,11 +48,15 @@ def closest_approach(own_position: ArrayLike, own_velocity: ArrayLike,
     return ClosestApproach(np.hypot(at_cpa[..., 0], at_cpa[..., 1]), tcpa, rng, rate)
 
 
-def _pair(value: ArrayLike) -> list[float]:
-    """``[a, b]`` of a float64 array of shape (2,), else an empty list."""
-    if isinstance(value, np.ndarray) and value.shape == (2,) and value.dtype == np.float64:
-        return list(value.tolist())
-    return []
+def as_pair(value: ArrayLike) -> tuple[float, float] | None:
+    """``(a, b)`` as Python floats of one 2-vector (shape (2,)), else None (an array of
+    several, for the vectorised forms). Converting first gives the same floats as
+    numpy's ``asarray(value, dtype=float)``."""
+    array = value if isinstance(value, np.ndarray) else np.asarray(value, dtype=float)
+    if array.shape != (2,):
+        return None
+    first, second = array.tolist()
+    return float(first), float(second)
 
 
 def _closest_approach_pair(on: float, oe: float, vn: float, ve: float, tn: float, te: float,

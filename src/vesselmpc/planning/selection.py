@@ -25,6 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from vesselmpc.colav.cpa import as_pair
+
 FloatArray = NDArray[np.float64]
 
 
@@ -89,9 +91,10 @@ def priority(own_position: FloatArray, own_velocity: FloatArray, own_max_speed: 
 
 
 def _pair(value: FloatArray) -> tuple[float, float]:
-    array = value if isinstance(value, np.ndarray) else np.asarray(value, dtype=float)
-    first, second = array.reshape(2).tolist()
-    return float(first), float(second)
+    pair = as_pair(np.reshape(value, 2))
+    if pair is None:  # np.reshape has raised already for anything but two numbers
+        raise ValueError(f"expected a 2-vector, got {value!r}")
+    return pair
 
 
 def select_slots(own_position: FloatArray, own_velocity: FloatArray, own_max_speed: float,

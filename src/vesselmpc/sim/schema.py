@@ -470,7 +470,6 @@ DEFAULT_SLOTS = {"planned": 5, "source": 10}
 """``collision.max_slots`` when the scenario does not set it, by ``collision.mode``."""
 
 
-
 class CollisionConfig(Strict):
     """Collision avoidance: the planner above the NMPC and the NMPC's domains (chapter 7).
 

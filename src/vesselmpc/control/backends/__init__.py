@@ -81,12 +81,17 @@ def register_backend(name: str, factory: BackendFactory,
         factory, "rescue_options", None)
 
 
+def accepts_qp_tolerance(name: str) -> bool:
+    """Whether backend ``name`` solves QPs and takes ``qp_tol`` (its factory's
+    ``accepts_qp_tolerance``); IPOPT converges the NLP, where the setting means nothing."""
+    _load_builtin()
+    return bool(getattr(_REGISTRY.get(name), "accepts_qp_tolerance", False))
+
+
 def main_options(name: str, qp_tolerance: float | None) -> dict[str, Any]:
     """Options of backend ``name`` as the controller's real-time solver: the QP
-    tolerance for a backend that solves QPs (its factory's ``accepts_qp_tolerance``),
-    none for one that does not (IPOPT converges the NLP: the setting means nothing)."""
-    _load_builtin()
-    if qp_tolerance is None or not getattr(_REGISTRY.get(name), "accepts_qp_tolerance", False):
+    tolerance, for a backend that takes it."""
+    if qp_tolerance is None or not accepts_qp_tolerance(name):
         return {}
     return {"qp_tol": qp_tolerance}
 

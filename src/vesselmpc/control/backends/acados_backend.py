@@ -139,8 +139,6 @@ class AcadosBackend(BackendBase):
         if qp_tol is not None:  # a run-time option: the generated code is the same
             for name in ("qp_tol_stat", "qp_tol_eq", "qp_tol_ineq", "qp_tol_comp"):
                 self._solver.options_set(name, float(qp_tol))
-        self.qp_tol = qp_tol
-        lib = self._solver.shared_lib
         self._update = getattr(lib, f"{self.model_name}_acados_custom_update")
         self._update.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_double), ctypes.c_int]
         self._update.restype = ctypes.c_int
