@@ -8,10 +8,11 @@ import math
 
 import numpy as np
 import pytest
-from shapely.geometry import Point, box
+from shapely.geometry import LineString, Point, box
 
 from vesselmpc.charts import Chart, Obstacle, ObstacleField, ObstacleKind
 from vesselmpc.colav.colregs import Situation
+from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
 from vesselmpc.planning.prediction import OwnStart, simulate
 from vesselmpc.planning.robust import RobustMargin
@@ -478,3 +479,55 @@ def test_with_no_target_engaged_the_return_intercepts_at_clear_intercept() -> No
     behind = [off[0] - 3000.0, off[1] - 1000.0, 2.0 * U, 0.0, 0.0]
     engaged = p.plan(0.0, off, np.array([behind]))
     assert min(engaged.trajectory.course) >= -math.radians(30.0) - 1e-6
+
+
+def _chart_planner(field: ObstacleField, hysteresis: float) -> ScenarioPlanner:
+    return ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
+                           [PlannerTarget("T1", radius=40.0)], own_radius=40.0,
+                           safety_distance=20.0, hazards=field,
+                           settings=PlannerSettings(land_hysteresis=hysteresis))
+
+
+def _shore_beside(north: np.ndarray, east: np.ndarray, gap: float) -> ObstacleField:
+    """A shore to the east of a path, ``gap`` m from its easternmost point (safety 50 m)."""
+    i = int(np.argmax(east))
+    shore = box(north[i] - 300.0, east[i] + gap, north[i] + 300.0, east[i] + gap + 500.0)
+    return ObstacleField(Chart((Obstacle("Sorland", ObstacleKind.LAND, shore),)), 5.0, 1.0, 50.0)
+
+
+def test_a_manoeuvre_is_taken_up_with_the_land_band_to_spare_and_held_inside_it() -> None:
+    # the land test's hysteresis: a path that grazes the safety distance was clear one
+    # step and blocked the next (chart_narrow_channel at 210 s)
+    rows = np.array([row(180.0, U, 420.0)])
+    open_water = planner(1).plan(0.0, OWN, rows)
+    assert open_water.manoeuvring and open_water.course_offset > 0.0
+    tr = open_water.trajectory
+    wide = _shore_beside(tr.north, tr.east, 50.0 + 30.0)  # outside the 15 m band
+    inside = _shore_beside(tr.north, tr.east, 50.0 + 7.0)  # clear, but inside the band
+    assert wide.clearance(LineString(np.column_stack([tr.north, tr.east]))).distance_m > 75.0
+    # taken up with the band to spare ...
+    taken = _chart_planner(wide, 15.0).plan(0.0, OWN, rows)
+    assert (taken.course_offset, taken.speed_factor) == (open_water.course_offset, 1.0)
+    # ... not inside it, unless there is no band ...
+    other = _chart_planner(inside, 15.0).plan(0.0, OWN, rows)
+    assert (other.course_offset, other.speed_factor) != (open_water.course_offset, 1.0)
+    no_band = _chart_planner(inside, 0.0).plan(0.0, OWN, rows)
+    assert (no_band.course_offset, no_band.speed_factor) == (open_water.course_offset, 1.0)
+    # ... and, once held, kept while its path stays outside the safety distance: the
+    # shore moved to 7 m beyond it from the path the held behaviour predicts at 5 s
+    def held_at_5s(shore: ObstacleField | None) -> Decision:
+        p = _chart_planner(wide, 15.0)
+        first = p.plan(0.0, OWN, rows)
+        tr = first.trajectory
+        state = np.array([np.interp(5.0, tr.t, getattr(tr, k))
+                          for k in ("north", "east", "course", "speed")] + [0.0, 0.0])
+        if shore is not None:
+            p.hazards = shore
+        return p.plan(5.0, state, advance(rows, 5.0))
+
+    path = held_at_5s(None).trajectory
+    near = _shore_beside(path.north, path.east, 50.0 + 7.0)
+    held = held_at_5s(near)
+    assert (held.course_offset, held.speed_factor) == (open_water.course_offset, 1.0)
+    line = LineString(np.column_stack([held.trajectory.north, held.trajectory.east]))
+    assert 50.0 < near.clearance(line).distance_m < 50.0 + 15.0

@@ -53,10 +53,9 @@ def test_island_blocks_the_starboard_alteration() -> None:
 def test_narrow_channel_meets_port_to_port_on_the_starboard_side() -> None:
     # rule 9 and 14: the eastbound own ship keeps to the south (starboard) side of
     # the fairway through the narrows and the westbound ship passes port to port;
-    # with the starboard alterations blocked by the shore it slows down, it does not
-    # cross to the other side (a decision only when every other behaviour is
-    # predicted to collide, the first step here, where the waypoint target's straight
-    # prediction runs at the route)
+    # it does not cross to the other side (a port turn is a decision only when every
+    # other behaviour is predicted to collide or run aground: the first step here,
+    # where the waypoint target's straight prediction runs at the route)
     s, planner = run("chart_narrow_channel")
     (target,) = s["targets"]
     assert target["passing_side"] == "port"

@@ -106,14 +106,17 @@ def test_zero_latency_ais_gives_the_direct_outcome(name: str) -> None:
 @pytest.mark.slow
 @pytest.mark.acados
 @pytest.mark.parametrize(("name", "overrides"), [
-    ("crossing_ellipse", ["collision.mode=planned"]), ("multi_target", [])])
+    ("crossing_ellipse", ["collision.mode=planned"]), ("multi_target", []),
+    ("chart_narrow_channel", [])])
 def test_zero_latency_ais_gives_the_direct_outcome_in_planned_mode(
         name: str, overrides: list[str]) -> None:
     # The two encounters where the source's single NMPC does not repeat itself: its
     # ellipse crossing is chaotic (the yaw moment chatters between its bounds near the
     # CPA; moving the direct target's start by 1 cm moves the minimum distance by 3 m,
     # docs/ais.md), so no coded link can match it to 2 m. The planned mode (the
-    # default, multi_target's own) decides on the tracks and repeats the outcome.
+    # default, multi_target's own) decides on the tracks and repeats the outcome; in
+    # the narrows too, where a one-step plan for the shore once parted the runs by
+    # metres (the planner's land hysteresis, docs/ais.md).
     direct = _summary(name, *overrides)
     via_ais = _summary(name, *overrides, "target_link.enabled=true")
     for summary in (direct, via_ais):

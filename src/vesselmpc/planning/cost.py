@@ -251,15 +251,17 @@ keeps a planned manoeuvre off the land."""
 
 
 def land_penalty(pred: Prediction, hazards: ObstacleField | None,
-                 settings: PlannerSettings) -> FloatArray:
+                 settings: PlannerSettings, margin: FloatArray | float = 0.0) -> FloatArray:
     """``(B,)``: ``LAND_FACTOR * weights.collision`` for every behaviour whose predicted
-    path (straight between the samples) comes within the chart's safety distance of a
-    hazard, else 0 (no discount: land does not move out of the way)."""
+    path (straight between the samples) comes within the chart's safety distance (plus
+    ``margin`` m, scalar or ``(B,)``) of a hazard, else 0 (no discount: land does not
+    move out of the way)."""
     out = np.zeros(pred.position.shape[0])
     if hazards is None or not hazards.hazards:
         return out
+    extra = np.broadcast_to(np.asarray(margin, dtype=float), out.shape)
     for b, path in enumerate(pred.position):
         line = LineString(path) if len(path) > 1 else Point(path[0])
-        if hazards.meeting(line, hazards.safety_distance_m):
+        if hazards.meeting(line, hazards.safety_distance_m + float(extra[b])):
             out[b] = LAND_FACTOR * settings.weights.collision
     return out

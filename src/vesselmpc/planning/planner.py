@@ -340,9 +340,18 @@ class ScenarioPlanner:
         lifted at its target's predicted release (``simulate(floor_release=...)``):
         otherwise every starboard alteration for a stand-on target ran straight on
         into whatever land lay ahead and counted as blocked.
+
+        A behaviour is taken up only with ``land_hysteresis`` m to spare beyond the
+        safety distance; the one held now and the route are judged by the safety
+        distance itself. Without the band a path that grazes the safety distance is
+        clear one step and blocked the next, and the decision flips for one step
+        (``chart_narrow_channel`` at 210 s: a 15 deg alteration with a stop, taken at
+        48.4 m from the grown shore and dropped at 41.9 m five seconds later).
         """
         s = self.settings
-        land = costs.land_penalty(pred, self.hazards, s)
+        margin = np.full(pred.position.shape[0], s.land_hysteresis)
+        margin[[self._current, self.nominal_index]] = 0.0
+        land = costs.land_penalty(pred, self.hazards, s, margin)
         hit = np.flatnonzero(land > 0.0)
         engaged = self._engaged()
         if hit.size == 0 or not engaged:
@@ -357,7 +366,7 @@ class ScenarioPlanner:
                          rows[owner, 2:4], release[owner], floors=floors[idx],
                          pass_astern=self._pass_astern(engaged)[idx],
                          floor_release=self._floor_release(engaged)[idx])
-        land[hit] = costs.land_penalty(again, self.hazards, s)
+        land[hit] = costs.land_penalty(again, self.hazards, s, margin[hit])
         return land
 
     def _geometry(self, pred: Prediction, scen: TargetScenarios,

@@ -112,6 +112,9 @@ class PlannerSettings:
             clear, nothing a risk), in open water (no chart), rad: a steeper return
             when nothing is about.
         hold_time: shortest time a new behaviour is held (hysteresis), s.
+        land_hysteresis: with a chart, a behaviour other than the one held and the
+            route is taken only if its predicted path keeps this much further off the
+            hazards than the safety distance, m (the land test's hysteresis band).
         weights: the cost weights.
         target_motion: the targets' turn estimate, its bounded prediction and the
             straight-on hypothesis of a turning target.
@@ -138,6 +141,7 @@ class PlannerSettings:
     max_intercept: float = math.radians(30.0)
     clear_intercept: float = math.radians(45.0)
     hold_time: float = 120.0
+    land_hysteresis: float = 15.0
     weights: CostWeights = CostWeights()
     target_motion: TargetMotionSettings = field(default_factory=TargetMotionSettings)
 
@@ -152,7 +156,7 @@ class PlannerSettings:
                 raise ConfigError(f"collision.planner.{name}", f"must be positive, got {value!r}")
         for name in ("pass_margin", "min_give_way_offset", "min_head_on_offset",
                      "stand_on_action_tcpa", "stand_on_action_range", "release_range",
-                     "hold_time"):
+                     "hold_time", "land_hysteresis"):
             value = getattr(self, name)
             if not math.isfinite(value) or value < 0.0:
                 raise ConfigError(f"collision.planner.{name}",

@@ -76,7 +76,7 @@ def planner_settings(cfg: schema.PlannerConfig) -> PlannerSettings:
         speed_time_constant=cfg.speed_time_constant, acceleration=cfg.acceleration,
         lookahead=cfg.lookahead, max_intercept=math.radians(cfg.max_intercept_deg),
         clear_intercept=math.radians(cfg.clear_intercept_deg),
-        hold_time=cfg.hold_time,
+        hold_time=cfg.hold_time, land_hysteresis=cfg.land_hysteresis,
         weights=cfg.weights, target_motion=cfg.target_motion)
 
 

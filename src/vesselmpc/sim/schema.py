@@ -422,7 +422,9 @@ class PlannerConfig(Strict):
     ``course_time_constant``, ``speed_time_constant`` (s) and ``acceleration`` (m/s^2)
     shape the own-ship response model; ``lookahead`` (m) and ``max_intercept_deg`` the
     line-of-sight return to the route (``clear_intercept_deg`` once no target is
-    engaged, in open water). ``[collision.planner.target_motion]``: the
+    engaged, in open water). With a chart, a behaviour other than the one held and
+    the route is taken only if its path keeps ``land_hysteresis`` m more than the
+    safety distance off the hazards. ``[collision.planner.target_motion]``: the
     targets' rate-of-turn estimate from their reports, the bounded prediction of a turn
     in progress and its further hypotheses (the turn cut short to ``turn_fractions``
     of it, 0 = straight on; the worst of them is scored).
@@ -452,6 +454,7 @@ class PlannerConfig(Strict):
     max_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 30.0
     clear_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 45.0
     hold_time: NonNegative = 120.0
+    land_hysteresis: NonNegative = 15.0
     weights: CostWeights = CostWeights()
     target_motion: TargetMotionSettings = TargetMotionSettings()
 
