@@ -62,6 +62,11 @@ def test_narrow_channel_meets_port_to_port_on_the_starboard_side() -> None:
     assert target["min_distance_m"] > 150.0
     port = [d for d in planner["decisions"] if d["t_s"] > 0.0 and d["course_offset_deg"] < 0.0]
     assert port == []
+    # nor does it hold the stop of that first step once the port turn is ruled out: a
+    # behaviour at full speed keeps clear from the next step (the speed reduction held
+    # near land is held only while it is admissible)
+    stops = [d["t_s"] for d in planner["decisions"] if d["speed_factor"] < 1.0]
+    assert stops == [0.0]
     assert s["grounding"] is False and s["domain_violations"] == 0
 
 

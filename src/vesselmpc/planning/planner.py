@@ -667,11 +667,15 @@ class ScenarioPlanner:
                        + 2.0 * s.pass_margin for k in engaged)
             if not (wide and rules[n] == 0.0):
                 total[n] = np.inf
-            if self.hazards is not None and self.factors[current] < 1.0:
+            if self.hazards is not None and self.factors[current] < 1.0 \
+                    and np.isfinite(total[current]):
                 # near land a speed reduction (the action when the chart blocks the
                 # turn) is held the same way: no faster behaviour until the targets
                 # are past and clear, unless it passes them with twice the margin
-                # (rule 8(d))
+                # (rule 8(d)); not once the reduction itself is no longer admissible
+                # (a port turn with a stop, ruled out now that a starboard or steady
+                # behaviour keeps clear: holding its speed left only the stops, with
+                # a predicted collision, chart_narrow_channel at 5 s)
                 contact = np.take_along_axis(geo.contact, geo.cpa_index[..., None],
                                              axis=2)[..., 0]
                 clear = np.all(geo.min_distance[:, engaged] >= contact[:, engaged]
