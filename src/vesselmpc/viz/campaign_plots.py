@@ -21,6 +21,7 @@ from typing import Any
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 RULE_TITLES = {"range": "range (safety)", "rule13": "rule 13 (overtaking)",
                "rule14": "rule 14 (head-on)", "rule15": "rule 15 (crossing)",
@@ -198,6 +199,9 @@ def plot_link_sweep(per_variant: dict[str, Any], path: Path) -> Path | None:
     ax_v.set_title("domain violations")
     for ax in (ax_d, ax_v):
         ax.grid(alpha=0.3)
-    ax_d.legend(fontsize=7)
+    # counts: whole numbers from 0, with room for 1 when every variant has none
+    ax_v.set_ylim(bottom=0.0, top=max(1.0, ax_v.get_ylim()[1]))
+    ax_v.yaxis.set_major_locator(MaxNLocator(integer=True))
+    ax_d.legend(fontsize=7, loc="best")
     fig.savefig(path)
     return path
