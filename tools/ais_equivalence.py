@@ -2,16 +2,23 @@
 scenarios with targets: minimum distance and passing side per target (docs/ais.md).
 
     .venv/bin/python tools/ais_equivalence.py [--mode planned|source|file] [NAME ...]
+    .venv/bin/python tools/ais_equivalence.py --campaign results/ais_equivalence
 
 ``--mode file`` (default) runs each scenario as shipped; ``planned`` / ``source``
 override ``collision.mode`` (``source`` also switches the manoeuvring envelope off,
-the source's setting). Prints one Markdown row per target.
+the source's setting). ``--campaign DIR`` instead pairs the runs of a finished
+campaign with the variants ``direct`` and ``ais`` (``campaigns/ais_equivalence.toml``)
+by encounter and target. Prints one Markdown row per target and, for a campaign, a
+count of the targets within 2 m and on the same side.
 """
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
+
+import pandas as pd
 
 from vesselmpc.paths import resolve_scenario, scenario_dir
 from vesselmpc.sim.loader import load_scenario
@@ -30,11 +37,47 @@ def _summary(name: str, overrides: list[str]) -> dict[str, Any]:
     return run_summary(run_scenario(load_scenario(resolve_scenario(name), overrides)))
 
 
+def _campaign(out: Path) -> None:
+    """The paired per-target table of a finished ``direct`` / ``ais`` campaign."""
+    runs = pd.concat(pd.read_parquet(f) for f in sorted((out / "runs").glob("*.parquet")))
+    targets = pd.concat(pd.read_parquet(f) for f in sorted((out / "targets").glob("*.parquet")))
+    rows = targets.merge(runs[["run_id", "variant", "encounter_index", "n_targets"]], on="run_id")
+    keys = ["encounter_index", "target_id"]
+    cols = ["min_distance_m", "passing_side", "collision", "domain_violation", "situation",
+            "domain", "n_targets"]
+    pair = rows[rows.variant == "direct"][keys + cols].merge(
+        rows[rows.variant == "ais"][keys + cols[:4]], on=keys, how="outer",
+        suffixes=("", "_ais")).set_index(keys)
+    if pair.empty or pair["min_distance_m_ais"].isna().all():
+        raise SystemExit(f"error: {out}: no runs of both variants 'direct' and 'ais'")
+    print("| encounter | target | situation | domain | direct min dist | through AIS | "
+          "difference | sides (direct / AIS) | collision / violation (AIS) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    pair["diff"] = pair["min_distance_m_ais"] - pair["min_distance_m"]
+    for (enc, tid), r in pair.sort_index().iterrows():
+        print(f"| {enc} | {tid} | {r.situation} | {r.domain} | {r.min_distance_m:.2f} m | "
+              f"{r.min_distance_m_ais:.2f} m | {r['diff']:+.2f} m | {r.passing_side} / "
+              f"{r.passing_side_ais} | {r.collision_ais} / {r.domain_violation_ais} |")
+    close = int((pair["diff"].abs() < 2.0).sum())
+    sides = int((pair.passing_side == pair.passing_side_ais).sum())
+    worst = pair["diff"].abs().idxmax()
+    print(f"\n{len(pair)} targets in {pair.index.get_level_values(0).nunique()} encounters: "
+          f"{close} within 2 m, {sides} on the same side, largest difference "
+          f"{pair['diff'][worst]:+.2f} m (encounter {worst[0]}, {worst[1]}); through AIS "
+          f"{int(pair.collision_ais.sum())} collisions, "
+          f"{int(pair.domain_violation_ais.sum())} targets with a domain violation")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("names", nargs="*")
     parser.add_argument("--mode", choices=sorted(MODES), default="file")
+    parser.add_argument("--campaign", type=Path, metavar="DIR",
+                        help="pair the runs of a finished ais_equivalence campaign")
     args = parser.parse_args()
+    if args.campaign is not None:
+        _campaign(args.campaign)
+        return
     print("| scenario | mode | target | direct min dist | through AIS | difference | sides "
           "(direct / AIS) | collision / violations (AIS) |")
     print("|---|---|---|---|---|---|---|---|")

@@ -12,6 +12,7 @@ import pytest
 from campaign_specs import small_campaign
 from vesselmpc.campaign import results
 from vesselmpc.campaign.config import load_campaign_spec, validate_campaign_spec
+from vesselmpc.campaign.generator import GeneratedScenario, TargetDraw
 from vesselmpc.campaign.runner import run_campaign
 from vesselmpc.errors import ConfigError
 
@@ -63,6 +64,21 @@ def test_the_shipped_link_study_sweeps_latency_dropout_and_compensation() -> Non
     assert any(s.get("target_link.compensate") is False for s in settings)
     assert {"target_link.enabled": False} in settings
     assert spec.campaign.runs * len(spec.variants) <= 400  # about 10 min on 2 cores
+
+
+def test_the_shipped_equivalence_check_pairs_the_link_study_encounters() -> None:
+    # direct targets against the link's defaults at 0 s latency (no inflation: a
+    # compensation that widens the domains) on the same 20 encounters as ais_link
+    spec, study = load_campaign_spec("ais_equivalence"), load_campaign_spec("ais_link")
+    assert spec.generator == study.generator
+    assert (spec.campaign.seed, spec.campaign.runs) == (study.campaign.seed, study.campaign.runs)
+    assert [(v.name, v.settings) for v in spec.variants] == [
+        ("direct", {"target_link.enabled": False}), ("ais", {"target_link.latency": 0.0})]
+    # the same encounters, target by target
+    def direct(runs: list[GeneratedScenario]) -> list[tuple[int | None, tuple[TargetDraw, ...]]]:
+        return [(r.encounter_index, r.targets) for r in runs if r.variant == "direct"]
+
+    assert direct(spec.generate()) == direct(study.generate())
 
 
 @pytest.mark.slow
