@@ -10,10 +10,11 @@ import pytest
 from same_bound import refused_alike
 from vesselmpc.paths import resolve_scenario
 from vesselmpc.planning.robust import RobustMargin
-from vesselmpc.planning.settings import CostWeights
+from vesselmpc.planning.settings import CostWeights, PlannerSettings
 from vesselmpc.planning.target_motion import TargetMotionSettings
 from vesselmpc.sim.loader import load_scenario
 from vesselmpc.sim.planning_setup import planner_settings
+from vesselmpc.sim.schema import PlannerConfig
 
 
 def test_the_scenario_section_is_the_runtime_weights_with_its_defaults() -> None:
@@ -55,3 +56,11 @@ def test_the_target_motion_section_reaches_the_planner() -> None:
 def test_a_bad_target_motion_setting_is_refused_alike(name: str, value: float) -> None:
     refused_alike(lambda: TargetMotionSettings(**{name: value}),  # type: ignore[arg-type]
                   f"collision.planner.target_motion.{name}", value)
+
+
+def test_the_planner_section_defaults_are_the_runtime_defaults() -> None:
+    """``[collision.planner]`` (degrees) builds :class:`PlannerSettings` (radians): an
+    empty section gives the code's defaults, field by field (none drifts apart)."""
+    built, code = planner_settings(PlannerConfig()), PlannerSettings()
+    for f in dataclasses.fields(PlannerSettings):
+        assert getattr(built, f.name) == pytest.approx(getattr(code, f.name)), f.name
