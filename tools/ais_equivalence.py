@@ -39,8 +39,13 @@ def _summary(name: str, overrides: list[str]) -> dict[str, Any]:
 
 def _campaign(out: Path) -> None:
     """The paired per-target table of a finished ``direct`` / ``ais`` campaign."""
-    runs = pd.concat(pd.read_parquet(f) for f in sorted((out / "runs").glob("*.parquet")))
-    targets = pd.concat(pd.read_parquet(f) for f in sorted((out / "targets").glob("*.parquet")))
+    files = {part: sorted((out / part).glob("*.parquet")) for part in ("runs", "targets")}
+    if not files["runs"] or not files["targets"]:
+        raise SystemExit(f"error: {out}: no campaign results (runs/*.parquet, "
+                         "targets/*.parquet); run `vesselmpc campaign ais_equivalence "
+                         f"--out {out}` first")
+    runs = pd.concat(pd.read_parquet(f) for f in files["runs"])
+    targets = pd.concat(pd.read_parquet(f) for f in files["targets"])
     rows = targets.merge(runs[["run_id", "variant", "encounter_index", "n_targets"]], on="run_id")
     keys = ["encounter_index", "target_id"]
     cols = ["min_distance_m", "passing_side", "collision", "domain_violation", "situation",
