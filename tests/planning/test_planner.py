@@ -22,11 +22,13 @@ from vesselmpc.planning.settings import PlannerSettings
 U = 5.0
 
 
-def planner(n: int = 1, **settings: float) -> ScenarioPlanner:
+def planner(n: int = 1, hazards: ObstacleField | None = None,
+            **settings: float) -> ScenarioPlanner:
     return ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
                            [PlannerTarget(f"T{i + 1}", radius=40.0) for i in range(n)],
                            own_radius=40.0, safety_distance=20.0,
-                           settings=PlannerSettings(**settings))  # type: ignore[arg-type]
+                           settings=PlannerSettings(**settings),  # type: ignore[arg-type]
+                           hazards=hazards)
 
 
 def row(course_deg: float, speed: float, tcpa: float, dcpa_east: float = 0.0) -> list[float]:
@@ -308,8 +310,7 @@ def test_overtaken_by_a_fast_ship_moves_aside_with_an_island_ahead_and_returns()
     # the ship returns
     island = Obstacle("Holmen island", ObstacleKind.ISLAND, box(1900.0, 250.0, 2600.0, 900.0))
     field = ObstacleField(Chart((island,)), 5.0, 1.0, 50.0)
-    p = ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U, [PlannerTarget("T1", radius=40.0)],
-                        own_radius=40.0, safety_distance=20.0, hazards=field)
+    p = planner(1, hazards=field)
     rows = np.array([row(0.0, 10.8, 320.0, 10.0)])
     steps = _follow(p, rows, 500.0)
     first = next(d for d in p.decisions if d.manoeuvring)
@@ -481,13 +482,6 @@ def test_with_no_target_engaged_the_return_intercepts_at_clear_intercept() -> No
     assert min(engaged.trajectory.course) >= -math.radians(30.0) - 1e-6
 
 
-def _chart_planner(field: ObstacleField, hysteresis: float) -> ScenarioPlanner:
-    return ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
-                           [PlannerTarget("T1", radius=40.0)], own_radius=40.0,
-                           safety_distance=20.0, hazards=field,
-                           settings=PlannerSettings(land_hysteresis=hysteresis))
-
-
 def _shore_beside(north: np.ndarray, east: np.ndarray, gap: float) -> ObstacleField:
     """A shore to the east of a path, ``gap`` m from its easternmost point (safety 50 m)."""
     i = int(np.argmax(east))
@@ -506,17 +500,17 @@ def test_a_manoeuvre_is_taken_up_with_the_land_band_to_spare_and_held_inside_it(
     inside = _shore_beside(tr.north, tr.east, 50.0 + 7.0)  # clear, but inside the band
     assert wide.clearance(LineString(np.column_stack([tr.north, tr.east]))).distance_m > 75.0
     # taken up with the band to spare ...
-    taken = _chart_planner(wide, 15.0).plan(0.0, OWN, rows)
+    taken = planner(1, wide, land_hysteresis=15.0).plan(0.0, OWN, rows)
     assert (taken.course_offset, taken.speed_factor) == (open_water.course_offset, 1.0)
     # ... not inside it, unless there is no band ...
-    other = _chart_planner(inside, 15.0).plan(0.0, OWN, rows)
+    other = planner(1, inside, land_hysteresis=15.0).plan(0.0, OWN, rows)
     assert (other.course_offset, other.speed_factor) != (open_water.course_offset, 1.0)
-    no_band = _chart_planner(inside, 0.0).plan(0.0, OWN, rows)
+    no_band = planner(1, inside, land_hysteresis=0.0).plan(0.0, OWN, rows)
     assert (no_band.course_offset, no_band.speed_factor) == (open_water.course_offset, 1.0)
     # ... and, once held, kept while its path stays outside the safety distance: the
     # shore moved to 7 m beyond it from the path the held behaviour predicts at 5 s
     def held_at_5s(shore: ObstacleField | None) -> Decision:
-        p = _chart_planner(wide, 15.0)
+        p = planner(1, wide, land_hysteresis=15.0)
         first = p.plan(0.0, OWN, rows)
         tr = first.trajectory
         state = np.array([np.interp(5.0, tr.t, getattr(tr, k))

@@ -132,10 +132,15 @@ class AcadosBackend(BackendBase):
         self._out_set = lib.ocp_nlp_out_set
         self._out_set.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
                                   ctypes.c_int, ctypes.c_char_p, ctypes.c_void_p]
-        self._dims_get = lib.ocp_nlp_dims_get_from_attr
-        self._dims_get.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
-                                   ctypes.c_int, ctypes.c_char_p]
-        self._dims_get.restype = ctypes.c_int
+        dims_get = lib.ocp_nlp_dims_get_from_attr
+        dims_get.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
+                             ctypes.c_int, ctypes.c_char_p]
+        dims_get.restype = ctypes.c_int
+        solver = self._solver
+        # the iterate's stage widths (the same at every stage set by _set_trajectory)
+        self._stage_width = {field: int(dims_get(solver.nlp_config, solver.nlp_dims,
+                                                 solver.nlp_out, 0, field))
+                             for field in (b"x", b"u")}
         if qp_tol is not None:  # a run-time option: the generated code is the same
             for name in ("qp_tol_stat", "qp_tol_eq", "qp_tol_ineq", "qp_tol_comp"):
                 self._solver.options_set(name, float(qp_tol))
@@ -291,9 +296,8 @@ class AcadosBackend(BackendBase):
         checks and converts at every stage: 1.5 ms for a warm start at N = 40)."""
         solver = self._solver
         data = np.ascontiguousarray(rows, dtype=np.float64)
-        width = int(self._dims_get(solver.nlp_config, solver.nlp_dims, solver.nlp_out, 0,
-                                   field))
-        if data.ndim != 2 or data.shape != (stages, width):
+        width = self._stage_width[field]
+        if data.shape != (stages, width):
             raise DimensionError(f"iterate {field.decode()}",
                                  f"expected ({stages}, {width}), got {data.shape}")
         base, stride = data.ctypes.data, data.strides[0]
