@@ -21,8 +21,8 @@ import numpy as np
 
 from vesselmpc.colav.ellipse import EllipticDisk, exact_separate
 from vesselmpc.colav.geometry import circle_clearance, ellipse_clearance
+from vesselmpc.evaluation.tracking import timing_stats
 from vesselmpc.json_output import dumps
-from vesselmpc.sim.metrics import timing_stats
 
 
 def pairs(n: int, seed: int = 8) -> tuple[EllipticDisk, EllipticDisk]:

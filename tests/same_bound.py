@@ -8,7 +8,7 @@ import pytest
 
 from vesselmpc.errors import ConfigError
 from vesselmpc.paths import resolve_scenario
-from vesselmpc.sim.loader import load_scenario
+from vesselmpc.scenario.loader import load_scenario
 
 
 def refused_alike(build: Callable[[], object], field: str, value: float,

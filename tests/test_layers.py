@@ -1,49 +1,51 @@
-"""The package layers of docs/theory.md section 0: nothing imports from above itself."""
+"""The layer contract of docs/architecture.md: import-linter keeps it; it names every package."""
 
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
+import tomllib
 from pathlib import Path
 
-SRC = Path(__file__).resolve().parents[1] / "src" / "vesselmpc"
-
-# lowest first; a package may import from its own layer and those before it
-LAYERS = [
-    {"conventions", "errors", "numeric", "validation", "paths", "geodesy", "json_output",
-     "solver_output", "outputs"},
-    {"models"},
-    {"environment", "observers", "guidance"},
-    {"colav", "charts"},
-    {"control"},
-    {"planning"},
-    {"targets", "sim", "experiments", "benchmarks", "ais"},
-    {"viz"},
-    {"campaign"},
-    {"commands", "cli", "demo", "__main__"},
-]
-IMPORT = re.compile(r"^\s*(?:from|import) vesselmpc\.(\w+)", re.MULTILINE)
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "src" / "vesselmpc"
 
 
-def layer_of(package: str) -> int:
-    for i, layer in enumerate(LAYERS):
-        if package in layer:
-            return i
-    raise AssertionError(f"package {package!r} is in no layer: add it to LAYERS and the docs")
+def _layers() -> list[set[str]]:
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
+    (contract,) = config["contracts"]
+    assert contract["type"] == "layers"
+    return [{name.strip().removeprefix("vesselmpc.") for name in re.split(r"[|:]", layer)}
+            for layer in contract["layers"]]
 
 
-def test_no_package_imports_from_a_layer_above_it() -> None:
-    wrong = []
-    for path in SRC.rglob("*.py"):
-        rel = path.relative_to(SRC)
-        if rel.name == "__init__.py" and len(rel.parts) == 1:
-            continue
-        package = rel.parts[0].removesuffix(".py")
-        for used in IMPORT.findall(path.read_text()):
-            if layer_of(used) > layer_of(package):
-                wrong.append(f"{rel} imports vesselmpc.{used}")
-    assert not wrong, wrong
+def test_import_linter_keeps_the_layer_contract() -> None:
+    lint = Path(sys.executable).with_name("lint-imports")
+    done = subprocess.run([str(lint), "--config", str(ROOT / "pyproject.toml"), "--no-cache"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 0, done.stdout[-4000:] + done.stderr[-2000:]
+    assert "1 kept, 0 broken" in done.stdout
+
+
+def test_every_package_and_module_of_vesselmpc_stands_in_one_layer() -> None:
+    named = [name for layer in _layers() for name in layer]
+    assert len(named) == len(set(named)), "a package is named in two layers"
+    present = {p.name.removesuffix(".py") for p in SRC.iterdir()
+               if (p.suffix == ".py" and p.name != "__init__.py")
+               or (p.is_dir() and (p / "__init__.py").exists())}
+    assert present - set(named) == set(), "add these to the contract and docs/architecture.md"
+    assert set(named) - present == set(), "the contract names packages that do not exist"
 
 
 def test_geometry_is_below_control_and_the_planner_above_it() -> None:
-    assert layer_of("colav") < layer_of("control") < layer_of("planning")
+    order = [next(i for i, layer in enumerate(_layers()) if name in layer)
+             for name in ("planning", "control", "colav")]
+    assert order == sorted(order), "import-linter lists the highest layer first"
     assert not (SRC / "colav" / "planner.py").exists()
+
+
+def test_the_run_is_measured_above_the_loop_and_the_scenario_below_it() -> None:
+    order = [next(i for i, layer in enumerate(_layers()) if name in layer)
+             for name in ("campaign", "evaluation", "sim", "scenario")]
+    assert order == sorted(order)

@@ -20,10 +20,10 @@ from typing import Any
 
 import pandas as pd
 
+from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.paths import resolve_scenario, scenario_dir
-from vesselmpc.sim.loader import load_scenario
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 
 MODES = {"file": [], "planned": ["collision.mode=planned"],
          "source": ["collision.mode=source", "controller.envelope.enabled=false"]}

@@ -23,7 +23,7 @@ from pydantic.fields import FieldInfo
 from pydantic_core import PydanticUndefined
 
 from vesselmpc.cli import build_parser
-from vesselmpc.sim import schema
+from vesselmpc.scenario import schema
 
 ROOT = Path(__file__).resolve().parents[1]
 os.environ["COLUMNS"] = "100"  # argparse wraps help text to the terminal width
@@ -109,7 +109,7 @@ def scenario_reference() -> str:
     seen: dict[str, type] = {}
     _models(schema.Scenario, seen)
     lines = ["# Scenario file reference", "",
-             "Generated from `vesselmpc.sim.schema` by `tools/gen_docs.py`; do not edit.", "",
+             "Generated from `vesselmpc.scenario.schema` by `tools/gen_docs.py`; do not edit.", "",
              "A scenario is a TOML file. Unknown keys are errors that name the key; values",
              "are checked (types, ranges) and errors name the field. Lengths in m, speeds in",
              "m/s, forces in N, moments in N·m, times in s; angles only in fields named",

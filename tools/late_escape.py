@@ -5,7 +5,7 @@
 
 For every target of the run that manoeuvres (``[[targets.manoeuvres]]``), from own
 ship's recorded state ``delay`` s after the manoeuvre starts, the kinematic escape
-candidates of the avoidability test (:func:`vesselmpc.campaign.avoidability.late_escape`)
+candidates of the avoidability test (:func:`vesselmpc.encounters.avoidability.late_escape`)
 are run against the TRUE recorded tracks of all targets (manoeuvres included). Prints,
 per manoeuvring target, the closest distance the run had, the best escape and its
 margin to the domain contact: an entry with an escape of margin >= the test's
@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from vesselmpc.campaign.avoidability import late_escape
-from vesselmpc.campaign.settings import AvoidabilityConfig
+from vesselmpc.encounters.avoidability import late_escape
+from vesselmpc.encounters.settings import AvoidabilityConfig
 from vesselmpc.models.library import get_vessel
 from vesselmpc.sim.recording import SimulationRecord
 

@@ -1,4 +1,4 @@
-"""Regenerate tests/campaign/data/trafficgen/ with DNV's trafficgen package.
+"""Regenerate tests/encounters/data/trafficgen/ with DNV's trafficgen package.
 
 trafficgen is not a vesselmpc dependency: install it in a separate virtual
 environment and run this script with that environment's Python::
@@ -22,7 +22,7 @@ import sys
 from importlib import resources
 from pathlib import Path
 
-OUT = Path(__file__).resolve().parents[1] / "tests" / "campaign" / "data" / "trafficgen"
+OUT = Path(__file__).resolve().parents[1] / "tests" / "encounters" / "data" / "trafficgen"
 SEED = 14
 START = {"lat": 58.763449, "lon": 10.490654}  # Oslofjord approach (trafficgen's example area)
 

@@ -3,7 +3,7 @@
     .venv/bin/python tools/seamanship_acceptance.py OUT [OUT ...] [--json]
 
 Reads ``OUT/runs/*.parquet`` and ``OUT/targets/*.parquet`` (written by ``vesselmpc
-campaign``; the seamanship columns come from :mod:`vesselmpc.sim.seamanship`) and
+campaign``; the seamanship columns come from :mod:`vesselmpc.evaluation.seamanship`) and
 prints every acceptance line of issue 10 with its measured value and PASS/FAIL, or
 one JSON document with ``--json``. Exit status 0 when every line passes, 1 otherwise,
 2 on bad input. Runs that did not finish count as failures of every line.

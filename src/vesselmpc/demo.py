@@ -72,9 +72,9 @@ def run_demo(out: str | Path, runs: list[DemoRun] | None = None, animate: bool =
     summary as ``solver_messages``) and, under a line naming the run, to
     ``out/solver.log``.
     """
-    from vesselmpc.sim.loader import load_scenario
+    from vesselmpc.evaluation.summary import run_summary
+    from vesselmpc.scenario.loader import load_scenario
     from vesselmpc.sim.runner import run_scenario
-    from vesselmpc.sim.summary import run_summary
     from vesselmpc.viz import animate as make_animation
     from vesselmpc.viz import plot_record, write_report
 

@@ -11,8 +11,8 @@ import numpy as np
 from vesselmpc.ais.link import AisLink, LinkConfig, link_ships, planner_targets
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.paths import resolve_scenario
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim import build
-from vesselmpc.sim.loader import load_scenario
 
 
 def _planner_pair() -> tuple[Any, ...]:

@@ -11,9 +11,9 @@ from vesselmpc.campaign import backend_cache
 from vesselmpc.control.backends import register_backend
 from vesselmpc.control.ocp import OcpDescription
 from vesselmpc.paths import resolve_scenario
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim import build
 from vesselmpc.sim.controlled_target import ControlledTarget
-from vesselmpc.sim.loader import load_scenario
 
 PROBE = "cache_probe"
 

@@ -12,8 +12,8 @@ import pytest
 from campaign_specs import small_campaign
 from vesselmpc.campaign import results
 from vesselmpc.campaign.config import load_campaign_spec, validate_campaign_spec
-from vesselmpc.campaign.generator import GeneratedScenario, TargetDraw
 from vesselmpc.campaign.runner import run_campaign
+from vesselmpc.encounters.generator import GeneratedScenario, TargetDraw
 from vesselmpc.errors import ConfigError
 
 SWEEP = small_campaign("sweep", seed=11, runs=2, extra="""

@@ -20,14 +20,14 @@ from typing import Any
 import pytest
 
 from cli_checks import error_line
-from vesselmpc.campaign.traffic_situation import read_traffic_situation
 from vesselmpc.cli import main
+from vesselmpc.encounters.traffic_situation import read_traffic_situation
 from vesselmpc.errors import ConfigError
 from vesselmpc.json_output import finite as strict_json_value
 from vesselmpc.paths import resolve_scenario
+from vesselmpc.scenario.budget import ENV_MAX_SAMPLES
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim import runner
-from vesselmpc.sim.budget import ENV_MAX_SAMPLES
-from vesselmpc.sim.loader import load_scenario
 
 VESSELMPC = str(Path(sys.executable).with_name("vesselmpc"))
 TRACKING = resolve_scenario("tracking_straight")

@@ -11,7 +11,7 @@ import pytest
 from vesselmpc.ais.replay import load_recording
 from vesselmpc.ais.sample import OWN_MMSI, SAMPLE_PATH
 from vesselmpc.cli import main
-from vesselmpc.sim.replay import build_replay, simplify
+from vesselmpc.scenario.replay import build_replay, simplify
 
 AIS_KEYS = {"lines", "decoded", "bad_checksum", "malformed", "non_ais", "tracks"}
 

@@ -258,10 +258,10 @@ def test_two_failed_solves_with_collision_avoidance(rescue: str) -> None:
     warm-started from the plan the previous fallback had shortened. Main solver and
     rescue fail in steps 30 and 31 of ``headon_circle``."""
     from vesselmpc.control.backends import register_backend
+    from vesselmpc.evaluation.summary import run_summary
     from vesselmpc.paths import resolve_scenario
-    from vesselmpc.sim.loader import load_scenario
+    from vesselmpc.scenario.loader import load_scenario
     from vesselmpc.sim.runner import run_scenario
-    from vesselmpc.sim.summary import run_summary
 
     bad = {30, 31}
     made: list[Faulty] = []

@@ -13,8 +13,8 @@ from vesselmpc.models.actuators import Actuator, ActuatorDynamics
 from vesselmpc.models.lagged import LaggedVesselModel
 from vesselmpc.models.mismatch import Mismatch, full_config, mismatched_hull
 from vesselmpc.models.parameters import FullParameters
-from vesselmpc.sim import build
-from vesselmpc.sim.schema import Scenario
+from vesselmpc.scenario import vessels
+from vesselmpc.scenario.schema import Scenario
 
 SPEC = get_vessel("abdelaal2018")
 
@@ -62,7 +62,7 @@ def test_mismatched_hull_masses_coupling_and_damping() -> None:
     assert m23 == pytest.approx(0.05 * math.sqrt(approx.m22 * approx.m33))
     assert -full.X_uu * 5.0 == pytest.approx(0.2 * d.d11)  # 20 % of linear drag at 5 m/s
     # the full model really differs from the diagonal one: steady surge at 120 kN
-    plant, model = VesselModel(build.resolve_vessel(_scenario(full), "mismatched")), \
+    plant, model = VesselModel(vessels.resolve_vessel(_scenario(full), "mismatched")), \
         VesselModel(SPEC)
     x = np.array([0.0, 0.0, 0.0, 120e3 / d.d11, 0.0, 0.0])
     assert model.f(x, [120e3, 0.0])[3] == pytest.approx(0.0, abs=1e-12)

@@ -12,9 +12,9 @@ from vesselmpc.paths import resolve_scenario
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.settings import CostWeights, PlannerSettings
 from vesselmpc.planning.target_motion import TargetMotionSettings
-from vesselmpc.sim.loader import load_scenario
+from vesselmpc.scenario.loader import load_scenario
+from vesselmpc.scenario.schema import PlannerConfig
 from vesselmpc.sim.planning_setup import planner_settings
-from vesselmpc.sim.schema import PlannerConfig
 
 
 def test_the_scenario_section_is_the_runtime_weights_with_its_defaults() -> None:

@@ -21,7 +21,7 @@ from vesselmpc.planning.target_motion import (
     TargetMotionSettings,
     predict_manoeuvre,
 )
-from vesselmpc.sim.sensors import TargetErrors
+from vesselmpc.sensors.suite import TargetErrors
 
 DT = 5.0  # s between reports (the campaigns' sample time)
 # the planner's default prediction times, s

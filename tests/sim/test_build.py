@@ -11,9 +11,9 @@ from vesselmpc.colav.domains import Domain, DomainShape
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.errors import ConfigError
 from vesselmpc.paths import scenario_dir
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim.build import build_collision_avoidance, build_description, build_targets
 from vesselmpc.sim.controlled_target import ControlledTarget
-from vesselmpc.sim.loader import load_scenario
 
 COLREGS = ["collision.colregs.risk_distance=1234.0", "collision.colregs.risk_time=321.0",
            "collision.colregs.head_on_sector_deg=7.0", "collision.colregs.overtaking_side=port",

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from vesselmpc.conventions import StateIndex
+from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.paths import resolve_scenario
-from vesselmpc.sim.loader import load_scenario
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 
 pytestmark = [pytest.mark.slow, pytest.mark.acados]
 

@@ -2,10 +2,10 @@
 
 import pytest
 
+from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.paths import resolve_scenario
-from vesselmpc.sim.loader import load_scenario
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 
 pytestmark = [pytest.mark.slow, pytest.mark.acados]
 

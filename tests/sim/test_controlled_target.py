@@ -156,8 +156,8 @@ def test_avoidance_sees_the_own_ship_in_the_same_step() -> None:
 @pytest.mark.acados
 def test_built_target_tracks_its_course_with_its_own_nmpc() -> None:
     from vesselmpc.paths import resolve_scenario
+    from vesselmpc.scenario.loader import load_scenario
     from vesselmpc.sim.build import build_targets
-    from vesselmpc.sim.loader import load_scenario
 
     scenario = load_scenario(resolve_scenario("crossing_circle"),
                              ["targets.0.controller=nmpc", "targets.0.avoid=false"])

@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 
 from vesselmpc.campaign.config import load_campaign_spec
+from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.paths import resolve_scenario
 from vesselmpc.planning.route import Route
-from vesselmpc.sim.loader import load_scenario
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 
 pytestmark = [pytest.mark.slow, pytest.mark.acados]
 

@@ -14,8 +14,8 @@ from __future__ import annotations
 import pytest
 
 from vesselmpc.campaign.config import load_campaign_spec
+from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 
 pytestmark = [pytest.mark.slow, pytest.mark.acados]
 

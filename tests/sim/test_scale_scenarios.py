@@ -7,7 +7,7 @@ import math
 import pytest
 
 from vesselmpc.benchmarks.scale import growth_per_target, scale_scenario
-from vesselmpc.sim.loader import validate_scenario
+from vesselmpc.scenario.loader import validate_scenario
 
 
 @pytest.mark.parametrize("domain", ["circle", "ellipse"])

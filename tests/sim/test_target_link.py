@@ -11,12 +11,12 @@ from vesselmpc.ais.link import AisLink, HeardTarget, LinkConfig, link_ships, see
 from vesselmpc.colav.domains import Domain
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.errors import ConfigError
+from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.paths import resolve_scenario
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim import build
-from vesselmpc.sim.loader import load_scenario
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 
 
 def test_domain_grows_with_report_age_up_to_the_limit() -> None:

@@ -12,7 +12,7 @@ from PIL import Image
 from viz_records import DT, build_record
 
 from vesselmpc.errors import ConfigError, MissingToolError
-from vesselmpc.sim.metrics import position_errors
+from vesselmpc.evaluation.tracking import position_errors
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.viz import animation
 from vesselmpc.viz import geometry as geo

@@ -34,14 +34,14 @@ else:
 import vesselmpc
 import vesselmpc.cli
 import vesselmpc.control
-import vesselmpc.sim.loader
+import vesselmpc.scenario.loader
 import vesselmpc.sim.runner
-import vesselmpc.sim.summary
+import vesselmpc.evaluation.summary
 import vesselmpc.viz  # the package itself imports matplotlib lazily
 from vesselmpc.paths import resolve_scenario
-from vesselmpc.sim.loader import load_scenario
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
+from vesselmpc.evaluation.summary import run_summary
 
 vesselmpc.cli.build_parser()
 scenario = load_scenario(resolve_scenario("tracking_straight"), ["scenario.duration=50"])

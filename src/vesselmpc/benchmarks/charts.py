@@ -25,11 +25,11 @@ from typing import Any
 import numpy as np
 
 from vesselmpc.control.controller import NMPCController
+from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.json_output import dumps
 from vesselmpc.planning.planner import ScenarioPlanner
-from vesselmpc.sim.loader import validate_scenario
+from vesselmpc.scenario.loader import validate_scenario
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 from vesselmpc.solver_output import capture_solver_output
 
 POLYGON_COUNTS = (0, 10, 30, 100)

@@ -19,12 +19,12 @@ from typing import Any
 
 import numpy as np
 
+from vesselmpc.evaluation.summary import run_summary
+from vesselmpc.evaluation.tracking import timing_stats
 from vesselmpc.json_output import dumps
 from vesselmpc.paths import resolve_scenario
-from vesselmpc.sim.loader import load_raw, validate_scenario
-from vesselmpc.sim.metrics import timing_stats
+from vesselmpc.scenario.loader import load_raw, validate_scenario
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 from vesselmpc.solver_output import capture_solver_output
 
 

@@ -34,13 +34,13 @@ import numpy as np
 from vesselmpc.benchmarks.collision import crossing_targets
 from vesselmpc.benchmarks.tracking import run_tracking_benchmark
 from vesselmpc.control.controller import NMPCController
+from vesselmpc.evaluation.summary import run_summary
+from vesselmpc.evaluation.tracking import timing_stats
 from vesselmpc.json_output import dumps
 from vesselmpc.paths import resolve_scenario
 from vesselmpc.planning.slots import CollisionAvoidance
-from vesselmpc.sim.loader import load_raw, validate_scenario
-from vesselmpc.sim.metrics import timing_stats
+from vesselmpc.scenario.loader import load_raw, validate_scenario
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.summary import run_summary
 from vesselmpc.solver_output import capture_solver_output
 
 TARGET_COUNTS = (1, 5, 10, 20, 30)

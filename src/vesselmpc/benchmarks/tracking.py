@@ -13,10 +13,10 @@ import platform
 from typing import Any
 
 from vesselmpc.control.backends import DEFAULT_BACKEND, REFERENCE_BACKEND, builtin_backends
+from vesselmpc.evaluation.tracking import timing_stats, tracking_metrics
 from vesselmpc.json_output import dumps
 from vesselmpc.paths import resolve_scenario
-from vesselmpc.sim.loader import load_scenario
-from vesselmpc.sim.metrics import timing_stats, tracking_metrics
+from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim.runner import run_scenario
 from vesselmpc.solver_output import capture_solver_output
 

@@ -1,10 +1,10 @@
 """Scenario campaigns at scale: generated encounters, imports, scoring, parallel runs.
 
-- :mod:`~vesselmpc.campaign.generator`: parametric, seeded encounters as validated
+- :mod:`~vesselmpc.encounters.generator`: parametric, seeded encounters as validated
   scenarios (or TOML files), each flagged "avoidable by construction";
-- :mod:`~vesselmpc.campaign.traffic_situation`: DNV trafficgen / maritime-schema
+- :mod:`~vesselmpc.encounters.traffic_situation`: DNV trafficgen / maritime-schema
   ``TrafficSituation`` JSON files into scenarios;
-- :mod:`~vesselmpc.campaign.scoring`: safety and COLREGs scores of a run (Woerner et
+- :mod:`~vesselmpc.evaluation.scoring`: safety and COLREGs scores of a run (Woerner et
   al. 2018; Minne 2017), thresholds in :class:`ScoringConfig`;
 - :mod:`~vesselmpc.campaign.runner`: the campaign runner (process pool or Dask,
   Parquet results, resume, summary), behind ``vesselmpc campaign``.
@@ -14,14 +14,21 @@ they are used.
 """
 
 from vesselmpc.campaign.config import CampaignSpec, load_campaign_spec, validate_campaign_spec
-from vesselmpc.campaign.generator import (
+from vesselmpc.encounters.generator import (
     GeneratedScenario,
     TargetDraw,
     generate_scenario,
     generate_scenarios,
     write_scenarios,
 )
-from vesselmpc.campaign.scoring import (
+from vesselmpc.encounters.settings import ENCOUNTER_TYPES, GeneratorConfig
+from vesselmpc.encounters.traffic_situation import (
+    ImportOptions,
+    load_traffic_situation,
+    read_traffic_situation,
+    traffic_situation_to_data,
+)
+from vesselmpc.evaluation.scoring import (
     EncounterScore,
     PairGeometry,
     RunScore,
@@ -29,15 +36,8 @@ from vesselmpc.campaign.scoring import (
     score_record,
     score_trajectories,
 )
-from vesselmpc.campaign.scoring_config import ScoringConfig
-from vesselmpc.campaign.settings import ENCOUNTER_TYPES, GeneratorConfig
-from vesselmpc.campaign.tracks import Track
-from vesselmpc.campaign.traffic_situation import (
-    ImportOptions,
-    load_traffic_situation,
-    read_traffic_situation,
-    traffic_situation_to_data,
-)
+from vesselmpc.evaluation.scoring_config import ScoringConfig
+from vesselmpc.evaluation.tracks import Track
 
 __all__ = [
     "ENCOUNTER_TYPES",

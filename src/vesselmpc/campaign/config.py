@@ -1,12 +1,12 @@
 """The campaign specification file (TOML), validated with pydantic.
 
 Sections: ``[campaign]`` (name, seed, runs, duration, backend), ``[generator]`` (the
-encounter distributions, :class:`~vesselmpc.campaign.settings.GeneratorConfig`),
+encounter distributions, :class:`~vesselmpc.encounters.settings.GeneratorConfig`),
 ``[imazu]`` (optional: run the fixed Imazu cases instead of random draws,
-:class:`~vesselmpc.campaign.imazu.ImazuConfig`),
+:class:`~vesselmpc.encounters.imazu.ImazuConfig`),
 ``[scenario]`` (``overrides`` applied to every generated scenario, in the
 ``key.path=value`` form of ``vesselmpc run --set``) and ``[scoring]``
-(:class:`~vesselmpc.campaign.scoring_config.ScoringConfig`). Unknown keys are errors
+(:class:`~vesselmpc.evaluation.scoring_config.ScoringConfig`). Unknown keys are errors
 that name the field, e.g. ``generator.head_on.bering_deg: unknown key``.
 """
 
@@ -21,18 +21,18 @@ from typing import Annotated, Any
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from vesselmpc.campaign.generator import (
+from vesselmpc.control.backends import DEFAULT_BACKEND, BackendName
+from vesselmpc.encounters.generator import (
     GeneratedScenario,
     generate_scenario,
     generate_scenarios,
     route_length,
 )
-from vesselmpc.campaign.imazu import ImazuConfig, imazu_scenarios
-from vesselmpc.campaign.scoring_config import ScoringConfig
-from vesselmpc.campaign.settings import GeneratorConfig
-from vesselmpc.campaign.waters import check_lanes
-from vesselmpc.control.backends import DEFAULT_BACKEND, BackendName
+from vesselmpc.encounters.imazu import ImazuConfig, imazu_scenarios
+from vesselmpc.encounters.settings import GeneratorConfig
+from vesselmpc.encounters.waters import check_lanes
 from vesselmpc.errors import ConfigError
+from vesselmpc.evaluation.scoring_config import ScoringConfig
 from vesselmpc.paths import campaign_dir
 from vesselmpc.validation import Strict, read_toml, validate_model
 

@@ -24,8 +24,8 @@ import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
-from vesselmpc.campaign.generator import GeneratedScenario
 from vesselmpc.control.backends import DEFAULT_BACKEND
+from vesselmpc.encounters.generator import GeneratedScenario
 from vesselmpc.solver_output import SolverOutput, append_log, capture_solver_output
 
 
@@ -111,11 +111,11 @@ def execute_run(job: RunJob) -> RunOutcome:
     solver = SolverOutput()
     try:
         from vesselmpc.campaign.backend_cache import cached_backend_name, run_session
-        from vesselmpc.campaign.scoring import score_record
-        from vesselmpc.campaign.scoring_config import ScoringConfig
-        from vesselmpc.campaign.seamanship_columns import seamanship_columns
-        from vesselmpc.campaign.waters import chart_columns
-        from vesselmpc.sim.loader import validate_scenario
+        from vesselmpc.encounters.waters import chart_columns
+        from vesselmpc.evaluation.scoring import score_record
+        from vesselmpc.evaluation.scoring_config import ScoringConfig
+        from vesselmpc.evaluation.seamanship_columns import seamanship_columns
+        from vesselmpc.scenario.loader import validate_scenario
         from vesselmpc.sim.runner import run_scenario
 
         warnings.filterwarnings("ignore", module=r"acados.*")

@@ -15,7 +15,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from vesselmpc.campaign.scoring import PENALTIES, RULES
+from vesselmpc.evaluation.scoring import PENALTIES, RULES
 
 RUN_FIELDS: list[tuple[str, str]] = [
     ("run_id", "string"), ("index", "int64"), ("campaign", "string"), ("name", "string"),

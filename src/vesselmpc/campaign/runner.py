@@ -27,11 +27,11 @@ from typing import Any
 
 from vesselmpc.campaign import executors, results
 from vesselmpc.campaign.config import CampaignSpec
-from vesselmpc.campaign.generator import write_scenarios as write_scenario_files
 from vesselmpc.campaign.jobs import make_job
 from vesselmpc.campaign.output import prepare_output, undo_failed_start
 from vesselmpc.campaign.pool import terminate_on_sigterm
 from vesselmpc.campaign.summary import summarize
+from vesselmpc.encounters.generator import write_scenarios as write_scenario_files
 from vesselmpc.errors import ConfigError
 from vesselmpc.json_output import dumps
 from vesselmpc.solver_output import LOG_NAME

@@ -2,7 +2,7 @@
 
 Rates are over the runs that finished (``status == "ok"``); failed runs are counted
 separately. Mean scores are over the targets a score applies to (see
-:mod:`vesselmpc.campaign.scoring`).
+:mod:`vesselmpc.evaluation.scoring`).
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from vesselmpc.campaign.scoring import RULES
+from vesselmpc.evaluation.scoring import RULES
 
 
 def _clean(value: Any) -> Any:

@@ -19,9 +19,9 @@ def _positive_or_zero(text: str) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from vesselmpc.campaign.config import load_campaign_spec
-    from vesselmpc.campaign.generator import write_scenarios
     from vesselmpc.campaign.runner import run_campaign
     from vesselmpc.campaign.summary import format_summary
+    from vesselmpc.encounters.generator import write_scenarios
     from vesselmpc.errors import VesselMPCError
     from vesselmpc.outputs import check_output_dir
 

@@ -37,7 +37,7 @@ def _position(text: str, option: str) -> tuple[float, float]:
 
 def own_start(args: argparse.Namespace) -> Any:
     """The ``--own-start``/``--route`` own ship (None: from the recording's reports)."""
-    from vesselmpc.sim.replay import OwnStart
+    from vesselmpc.scenario.replay import OwnStart
 
     if args.own_start is None:
         if args.route:
@@ -66,9 +66,9 @@ def _run(args: argparse.Namespace) -> int:
 def _replay(args: argparse.Namespace) -> int:
     from vesselmpc.ais.replay import load_recording
     from vesselmpc.commands.run import format_summary
-    from vesselmpc.sim.replay import build_replay
+    from vesselmpc.evaluation.summary import run_summary
+    from vesselmpc.scenario.replay import build_replay
     from vesselmpc.sim.runner import run_scenario
-    from vesselmpc.sim.summary import run_summary
 
     solver = SolverOutput()
     staged: StagedDirectory | None = None

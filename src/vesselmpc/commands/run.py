@@ -24,13 +24,13 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from vesselmpc.campaign.traffic_situation import (
+    from vesselmpc.encounters.traffic_situation import (
         is_traffic_situation_file,
         load_traffic_situation,
     )
-    from vesselmpc.sim.loader import load_scenario
+    from vesselmpc.evaluation.summary import run_summary
+    from vesselmpc.scenario.loader import load_scenario
     from vesselmpc.sim.runner import run_scenario
-    from vesselmpc.sim.summary import run_summary
 
     solver = SolverOutput()
     staged: StagedDirectory | None = None

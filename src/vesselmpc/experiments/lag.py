@@ -40,9 +40,9 @@ from vesselmpc.control.backends import DEFAULT_BACKEND
 from vesselmpc.conventions import wrap_angle
 from vesselmpc.models import get_vessel
 from vesselmpc.models.mismatch import Mismatch, full_config, mismatched_hull
+from vesselmpc.scenario.schema import Scenario
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.sim.runner import run_scenario
-from vesselmpc.sim.schema import Scenario
 
 LAGS = (0.0, 0.5, 1.0, 2.0, 3.0, 4.0)
 REFERENCES = ("straight", "circle")

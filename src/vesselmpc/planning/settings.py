@@ -1,7 +1,7 @@
 """Settings of the scenario-based planner (SI units, radians inside).
 
 Built from the scenario section ``[collision.planner]``
-(:class:`vesselmpc.sim.schema.PlannerConfig`) by :mod:`vesselmpc.sim.build`; the
+(:class:`vesselmpc.scenario.schema.PlannerConfig`) by :mod:`vesselmpc.sim.build`; the
 defaults here are the documented defaults of that section (docs/planning.md).
 """
 

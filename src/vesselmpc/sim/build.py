@@ -1,4 +1,4 @@
-"""Wire a validated :class:`~vesselmpc.sim.schema.Scenario` into runtime objects.
+"""Wire a validated :class:`~vesselmpc.scenario.schema.Scenario` into runtime objects.
 
 The schema's sections are, or build, the runtime settings (``Horizon``,
 ``CollisionSettings``, ``ColregsConfig``, ``Domain``); this module only connects
@@ -38,43 +38,18 @@ from vesselmpc.errors import ConfigError
 from vesselmpc.guidance import VirtualVessel, WaypointReference
 from vesselmpc.guidance.base import Reference
 from vesselmpc.models import (
-    InputLimits,
     VesselModel,
     VesselSpec,
-    get_vessel,
 )
 from vesselmpc.models.actuators import Actuator, ActuatorDynamics
 from vesselmpc.observers import ContinuousNDO, DiscreteNDO
 from vesselmpc.observers.actuator_estimate import DeliveredForceObserver
 from vesselmpc.planning.slots import CollisionAvoidance
-from vesselmpc.sim import schema
+from vesselmpc.scenario import schema
+from vesselmpc.scenario.vessels import input_limits, own_vessel, resolve_vessel
 from vesselmpc.sim.controlled_target import ControlledTarget
 from vesselmpc.sim.plant import ModelPlant, Simulator
 from vesselmpc.targets.motion import Manoeuvre, TargetShip, target_from_course
-
-
-def resolve_vessel(scenario: schema.Scenario, name: str) -> VesselSpec:
-    """A vessel defined in the scenario (``[vessels.NAME]``) or a shipped one."""
-    cfg = scenario.vessels.get(name)
-    if cfg is None:
-        return get_vessel(name)
-    try:
-        return cfg.build(name)
-    except ConfigError as exc:
-        raise ConfigError(f"vessels.{name}.{exc.field}", exc.problem) from None
-
-
-def own_vessel(scenario: schema.Scenario) -> VesselSpec:
-    return resolve_vessel(scenario, scenario.own_ship.vessel)
-
-
-def input_limits(scenario: schema.Scenario) -> InputLimits:
-    """The controller's bounds: the vessel's defaults with the scenario's overrides."""
-    base = own_vessel(scenario).limits
-    cfg = scenario.controller.limits
-    values = {name: getattr(cfg, name) for name in ("tau_u_min", "tau_u_max", "tau_r_min",
-                                                   "tau_r_max")}
-    return replace(base, **{k: v for k, v in values.items() if v is not None})
 
 
 def build_bias(cfg: schema.BiasConfig | None) -> BiasModel | None:

@@ -24,8 +24,8 @@ from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
 from vesselmpc.planning.reference import PlannedReference, route_from_reference
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
-from vesselmpc.sim import schema
-from vesselmpc.sim.chart_setup import scenario_field
+from vesselmpc.scenario import schema
+from vesselmpc.scenario.chart import scenario_field
 
 FloatArray = NDArray[np.float64]
 

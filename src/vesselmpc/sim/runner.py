@@ -15,12 +15,13 @@ from vesselmpc.conventions import FloatArray, StateIndex
 from vesselmpc.planning.chart_slots import ChartSlots
 from vesselmpc.planning.planner import ScenarioPlanner
 from vesselmpc.planning.slots import SITUATION_CODES, SITUATION_LABELS
+from vesselmpc.scenario.chart import scenario_field
+from vesselmpc.scenario.schema import Scenario
+from vesselmpc.scenario.vessels import own_vessel
 from vesselmpc.sim import build
-from vesselmpc.sim.chart_setup import scenario_field
 from vesselmpc.sim.controlled_target import ControlledTarget
 from vesselmpc.sim.planning_setup import build_planning
 from vesselmpc.sim.recording import SimulationRecord, TargetInfo
-from vesselmpc.sim.schema import Scenario
 from vesselmpc.targets.motion import TargetShip
 
 Progress = Callable[[int, int], None]
@@ -92,7 +93,7 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
     avoidance = build.build_collision_avoidance(scenario, description)
     own_domain = build.own_domain(scenario)
     # planned mode: the COLREGs planner hands the NMPC a modified reference
-    planning = build_planning(scenario, build.own_vessel(scenario), reference, targets)
+    planning = build_planning(scenario, own_vessel(scenario), reference, targets)
     followed = reference if planning is None else planning.reference
     field = scenario_field(scenario)
     charted = None
@@ -116,7 +117,7 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
     if sensors.noisy:
         declared = scenario.own_ship.actuator
         navigation = sensors.navigation(
-            sim.t, sim.state, build.own_vessel(scenario).diagonal(),
+            sim.t, sim.state, own_vessel(scenario).diagonal(),
             None if declared is None else build.actuator_dynamics(declared))
     last_command = np.zeros(2)
     reporter = sensors.targets.reporter() if sensors.targets.active else None

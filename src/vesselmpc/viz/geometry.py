@@ -7,7 +7,7 @@ draws east on the horizontal and north on the vertical axis.
 Domains (the record's ``own["domain"]`` and ``targets[i].domain``) belong to each
 ship: a circle of radius ``R_i`` or an ellipse ``(a_i, b_i)``, major axis along the
 ship's heading. The record's ``safety_distance`` ``D_s`` is kept between them
-(as :mod:`vesselmpc.sim.encounter_metrics` measures it). Domain lines of the
+(as :mod:`vesselmpc.evaluation.encounter` measures it). Domain lines of the
 distance plots:
 
 - circular domains: the centre distance must stay at least the safety radius

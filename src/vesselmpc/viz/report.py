@@ -145,7 +145,7 @@ def load_run(directory: str | Path, render_missing: bool = True,
     if has_record and (render_missing or not summary):
         run.record = SimulationRecord.load(d)
     if not summary and run.record is not None:
-        from vesselmpc.sim.summary import run_summary
+        from vesselmpc.evaluation.summary import run_summary
 
         run.summary = run_summary(run.record)
     if render_missing and run.record is not None:

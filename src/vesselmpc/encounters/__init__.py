@@ -1,0 +1,1 @@
+"""Encounters to run: generated at random, the Imazu cases, trafficgen imports."""

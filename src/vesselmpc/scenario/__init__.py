@@ -1,0 +1,1 @@
+"""The scenario: its schema, loading, checks, geodetic input and the vessels it names."""

@@ -1,0 +1,98 @@
+"""Read scenario files, apply ``--set key.path=value`` overrides, validate.
+
+Errors name the field: ``own_ship.initial.heading_dgs: unknown key``.
+"""
+
+from __future__ import annotations
+
+import copy
+import tomllib
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from vesselmpc.errors import ConfigError
+from vesselmpc.scenario.budget import check_run_size
+from vesselmpc.scenario.chart import check_chart
+from vesselmpc.scenario.checks import check_scenario_settings
+from vesselmpc.scenario.schema import Scenario
+from vesselmpc.validation import read_toml, validate_model
+
+
+def parse_value(text: str) -> Any:
+    """A ``--set`` value: any TOML literal (number, bool, string, array, inline table);
+    bare words are strings."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_override(data: dict[str, Any], assignment: str) -> None:
+    """Apply one ``key.path=value`` to the raw scenario mapping (in place).
+
+    List elements are addressed by index: ``targets.0.speed=4``. Keys that do not
+    exist are created, so the schema reports them if they are unknown.
+    """
+    if "=" not in assignment:
+        raise ConfigError("--set", f"expected key.path=value, got {assignment!r}")
+    path_text, value_text = assignment.split("=", 1)
+    path = [p for p in path_text.strip().split(".") if p]
+    if not path:
+        raise ConfigError("--set", f"empty key in {assignment!r}")
+    node: Any = data
+    for depth, key in enumerate(path[:-1]):
+        where = ".".join(path[:depth + 1])
+        if isinstance(node, list):
+            node = node[_index(key, node, where)]
+        elif isinstance(node, dict):
+            nxt = node.get(key)
+            if nxt is None:
+                nxt = node[key] = {}
+            elif not isinstance(nxt, (dict, list)):
+                raise ConfigError(where, f"is a value ({nxt!r}), not a section")
+            node = nxt
+        else:
+            raise ConfigError(where, "is not a section")
+    last = path[-1]
+    value = parse_value(value_text.strip())
+    if isinstance(node, list):
+        node[_index(last, node, path_text)] = value
+    else:
+        node[last] = value
+
+
+def _index(key: str, node: list[Any], where: str) -> int:
+    try:
+        idx = int(key)
+    except ValueError:
+        raise ConfigError(where, f"{key!r} is not a list index") from None
+    if not -len(node) <= idx < len(node):
+        raise ConfigError(where, f"index {idx} out of range (list has {len(node)} items)")
+    return idx
+
+
+# Sections whose type is chosen by a "type" key: pydantic puts the tag in the location.
+_TAGGED = {"reference", "bias"}
+
+
+def validate_scenario(data: Mapping[str, Any], source: str = "<scenario>") -> Scenario:
+    """Validate a raw mapping; :class:`ConfigError` names every bad field."""
+    scenario = validate_model(Scenario, dict(data), source=source, root="<scenario>",
+                              schema="scenario", tagged=_TAGGED)
+    check_run_size(scenario, source)
+    check_scenario_settings(scenario, source)
+    return check_chart(scenario, source)
+
+
+def load_raw(path: str | Path) -> dict[str, Any]:
+    """The decoded TOML of a scenario file, before overrides and validation."""
+    return read_toml(path)
+
+
+def load_scenario(path: str | Path, overrides: Iterable[str] = ()) -> Scenario:
+    """Read ``path``, apply ``overrides`` (``key.path=value``) and validate."""
+    data = copy.deepcopy(load_raw(path))
+    for assignment in overrides:
+        apply_override(data, assignment)
+    return validate_scenario(data, source=str(path))

@@ -1,0 +1,1 @@
+"""What the ship measures: the ``[sensors]`` section and the simulated sensor suite."""
