@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from vesselmpc.control.backends import make_backend
-from vesselmpc.control.controller import NMPCController, SolveSchedule
+from vesselmpc.control.controller import NMPCController
 from vesselmpc.control.ocp import Horizon, OcpDescription
 from vesselmpc.control.result import SolveResult
+from vesselmpc.control.schedule import SolveSchedule
 from vesselmpc.errors import MeasurementError
 from vesselmpc.guidance import VirtualVessel
 from vesselmpc.models import VesselModel, get_vessel

@@ -19,9 +19,9 @@ import numpy as np
 import pytest
 
 from vesselmpc.control.backends import make_backend, rescue_options
-from vesselmpc.control.controller import ControlStep, NMPCController
+from vesselmpc.control.controller import NMPCController
 from vesselmpc.control.ocp import Horizon, OcpDescription
-from vesselmpc.control.result import SolveResult
+from vesselmpc.control.result import ControlStep, SolveResult
 from vesselmpc.control.safety import SafeAction
 from vesselmpc.errors import MeasurementError
 from vesselmpc.guidance import VirtualVessel
@@ -311,41 +311,63 @@ class SlowUnsafe(Faulty):
     def solve_again(self, x0: Any, params: Any) -> Any:
         import time
 
-        time.sleep(self.delay)
+        if self.delay > 0.0:
+            time.sleep(self.delay)
         result = self.inner.solve_again(x0, params)
         self.calls += 1
         return replace(result, success=False, status=2, message="maximum iterations",
                        constraint_slack=max(0.1, 1.1 - 0.1 * self.calls))
 
 
-def test_rescue_stops_at_its_budget_with_the_best_plan_counted() -> None:
-    from vesselmpc.control.controller import SolveSchedule
+def one_iteration_rescue(delay: float = 0.0) -> SlowUnsafe:
+    """A :class:`SlowUnsafe` rescue of one SQP iteration per call."""
+    options = {**(rescue_options("acados") or {}), "chunk_iterations": 1}
+    return SlowUnsafe(make_backend("acados", DESC, **options), delay=delay)
+
+
+def test_rescue_stops_at_its_iteration_budget_with_the_best_plan_counted() -> None:
+    """The rescue's budget is SQP iterations: one-iteration chunks against a budget of
+    three make exactly three calls; the best plan (the last: the slack falls with every
+    chunk) is used and the rescue, still violating a domain, is counted."""
+    from vesselmpc.control.schedule import SolveSchedule
 
     backend = Faulty(make_backend("acados", DESC), "fail", {FIRST_BAD})
-    rescue = SlowUnsafe(make_backend("acados", DESC, **(rescue_options("acados") or {})),
-                        delay=0.005)
-    schedule = SolveSchedule(rescue_budget_ms=12.0, rescue_max_iterations=500)
+    rescue = one_iteration_rescue()
+    schedule = SolveSchedule(rescue_max_iterations=3)
     ctl = NMPCController(DESC, backend, reference(), rescue=rescue, schedule=schedule)
     steps = run(ctl, FIRST_BAD + 1, [backend, rescue])
     step = steps[FIRST_BAD]
-    # 5 ms chunks against a 12 ms budget: at most three, never the 500 iterations
-    assert 1 <= rescue.calls <= 3
-    assert ctl.rescue_timeouts == 1 and step.rescued
+    assert rescue.calls == 3
+    assert ctl.rescue_timeouts == 1 and step.rescued and step.rescue_timeout
     assert "rescue budget spent" in step.solution.message
-    # the best plan of the chunks (the last: the slack falls with every chunk)
-    assert step.solution.constraint_slack == pytest.approx(1.1 - 0.1 * rescue.calls)
+    assert step.solution.constraint_slack == pytest.approx(1.1 - 0.1 * 3)
 
 
-def test_rescue_stops_at_its_iteration_limit() -> None:
-    from vesselmpc.control.controller import SolveSchedule
+def test_a_slow_rescue_gets_its_whole_budget() -> None:
+    """However long its calls take (a loaded machine), a simulated rescue makes every
+    iteration of its budget: 0.1 s chunks run on past the former 250 ms wall budget,
+    and the step's plan is the same as with instant chunks."""
+    from vesselmpc.control.schedule import SolveSchedule
 
-    backend = Faulty(make_backend("acados", DESC), "fail", {FIRST_BAD})
-    rescue = SlowUnsafe(make_backend("acados", DESC, **(rescue_options("acados") or {})),
-                        delay=0.0)
-    schedule = SolveSchedule(rescue_budget_ms=10_000.0, rescue_max_iterations=10)
-    ctl = NMPCController(DESC, backend, reference(), rescue=rescue, schedule=schedule)
-    run(ctl, FIRST_BAD + 1, [backend, rescue])
-    assert rescue.calls <= 10 and ctl.rescue_timeouts == 0
+    plans = []
+    for delay in (0.0, 0.1):
+        backend = Faulty(make_backend("acados", DESC), "fail", {FIRST_BAD})
+        rescue = one_iteration_rescue(delay)
+        ctl = NMPCController(DESC, backend, reference(), rescue=rescue,
+                             schedule=SolveSchedule(rescue_max_iterations=4))
+        step = run(ctl, FIRST_BAD + 1, [backend, rescue])[FIRST_BAD]
+        assert rescue.calls == 4 and step.rescued
+        plans.append(step.solution.U)
+    np.testing.assert_array_equal(plans[0], plans[1])
+
+
+def test_the_removed_rescue_budget_ms_names_its_replacement() -> None:
+    from pydantic import ValidationError
+
+    from vesselmpc.control.schedule import SolveSchedule
+
+    with pytest.raises(ValidationError, match="rescue_max_iterations"):
+        SolveSchedule.model_validate({"rescue_budget_ms": 250.0})
 
 
 def test_rescue_backend_makes_at_most_a_chunk_of_iterations_per_call() -> None:
@@ -404,29 +426,34 @@ class SlowFaulty(Faulty):
         return super()._apply(result)
 
 
-def test_step_budget_stops_the_extra_iterations_and_the_rescue() -> None:
-    """With ``step_budget_ms`` a step whose plan keeps violating a domain stops
+def test_step_budget_cuts_work_only_with_a_real_clock() -> None:
+    """``step_budget_ms`` is a live deadline. With a real clock
+    (``wall_clock_deadlines=True``) a step whose plan keeps violating a domain stops
     iterating once the budget is spent and skips the rescue: the best plan at hand is
-    used and the step counted (a rescue timeout); without the budget the same step
-    makes every extra iteration and runs the rescue."""
-    from vesselmpc.control.controller import SolveSchedule
+    used and the step counted (a rescue timeout). In simulation (the default) the same
+    step makes every extra iteration and runs the rescue, and is counted as over the
+    budget."""
+    from vesselmpc.control.schedule import SolveSchedule
 
     counts = {}
-    for budget in (None, 12.0):
+    for live in (False, True):
         backend = SlowFaulty(make_backend("acados", DESC), "unsafe", {FIRST_BAD}, delay=0.005)
         rescue = SlowUnsafe(make_backend("acados", DESC, **(rescue_options("acados") or {})),
                             delay=0.005)
-        schedule = SolveSchedule(step_budget_ms=budget, max_iterations_per_step=10,
-                                 rescue_budget_ms=10_000.0, rescue_max_iterations=20)
-        ctl = NMPCController(DESC, backend, reference(), rescue=rescue, schedule=schedule)
+        schedule = SolveSchedule(step_budget_ms=12.0, max_iterations_per_step=10,
+                                 rescue_max_iterations=20)
+        ctl = NMPCController(DESC, backend, reference(), rescue=rescue, schedule=schedule,
+                             wall_clock_deadlines=live)
         step = run(ctl, FIRST_BAD + 1, [backend, rescue])[FIRST_BAD]
-        counts[budget] = (backend.calls, rescue.calls, ctl.rescue_timeouts, step)
-    calls, rescue_calls, timeouts, step = counts[None]
-    assert calls == 10 and rescue_calls >= 10 and timeouts == 0 and step.rescued
-    calls, rescue_calls, timeouts, step = counts[12.0]
-    # 5 ms calls against 12 ms: two or three real-time calls, then no rescue at all
-    assert 2 <= calls <= 3 and rescue_calls == 0
-    assert timeouts == 1 and step.rescue_timeout and not step.rescued
+        counts[live] = (backend.calls, rescue.calls, ctl, step)
+    calls, rescue_calls, ctl, step = counts[False]
+    assert calls == 10 and rescue_calls >= 1 and step.rescued
+    # ten 5 ms calls cannot fit in 12 ms: counted, not acted on
+    assert step.over_budget and ctl.budget_overruns >= 1
+    calls, rescue_calls, ctl, step = counts[True]
+    # 5 ms calls against 12 ms: fewer than the ten calls, then no rescue at all
+    assert 1 <= calls < 10 and rescue_calls == 0
+    assert ctl.rescue_timeouts == 1 and step.rescue_timeout and not step.rescued
     assert "step budget spent" in step.solution.message
     assert step.solution.constraint_slack == 5.0  # the plan at hand, flagged
     assert not step.fallback and np.all(np.isfinite(step.tau))

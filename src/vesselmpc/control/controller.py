@@ -14,6 +14,11 @@ stop) is applied and reported.
 Whatever the backend does, :meth:`NMPCController.step` returns a finite input within
 the bounds, or raises :class:`~vesselmpc.errors.MeasurementError` for a measurement it
 will not use (wrong shape, NaN, implausible speed or jump, time not increasing).
+
+The step's work is set by :class:`~vesselmpc.control.schedule.SolveSchedule` in solver
+calls and SQP iterations; the rescue is :class:`~vesselmpc.control.rescue.Rescue`. No
+wall-clock reading decides how much work a simulated step gets (docs/determinism.md):
+``step_budget_ms`` cuts work only with ``wall_clock_deadlines=True`` (a live runtime).
 """
 
 from __future__ import annotations
@@ -22,30 +27,28 @@ import contextlib
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import Annotated, Protocol
+from typing import Protocol
 
 import casadi as ca
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
-from pydantic import Field
+from numpy.typing import ArrayLike
 
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.control.backends import SolverBackend
 from vesselmpc.control.backends.base import result_shape_problem, shifted
+from vesselmpc.control.measurement import check_measurement, checked_targets
 from vesselmpc.control.ocp import OcpDescription
 from vesselmpc.control.problem import SymbolicOcp
-from vesselmpc.control.result import SolveResult
+from vesselmpc.control.rescue import Rescue, never
+from vesselmpc.control.result import ControlStep, SolveResult
 from vesselmpc.control.safety import MeasurementLimits, SafeAction
-from vesselmpc.conventions import N_STATES, StateIndex
-from vesselmpc.errors import ConfigError, MeasurementError
+from vesselmpc.control.schedule import SolveSchedule
+from vesselmpc.conventions import N_STATES, FloatArray, StateIndex
+from vesselmpc.errors import ConfigError
 from vesselmpc.guidance.base import Reference
 from vesselmpc.models.vessel import VesselModel
 from vesselmpc.observers.actuator_estimate import DeliveredForce
 from vesselmpc.observers.base import DisturbanceObserver
-from vesselmpc.validation import Strict
-
-FloatArray = NDArray[np.float64]
 
 # plain ints for the hot path (indexing numpy with an IntEnum is slower)
 _X, _Y, _PSI, _U, _V, _R = (int(i) for i in StateIndex)
@@ -66,126 +69,6 @@ class TargetPlanner(Protocol):
         ...
 
 
-class SolveSchedule(Strict):
-    """Solver calls per controller step; also the scenario's ``[controller]`` keys.
-
-    Attributes:
-        warmup_iterations: solver calls at the first step (the real-time iteration
-            needs a few to converge from a cold start).
-        restart_iterations: solver calls of a step that restarts from the planner's
-            new manoeuvre (``restart_on_plan``), at most.
-        restart_gap: m; the restart stops before ``restart_iterations`` once its plan
-            keeps the domains and lies within this of its own dynamics (the largest
-            multiple-shooting gap in position), 0: always every call. 0.5 (the
-            default): most restarts need one or two calls (ten, always, set the step
-            time's tail in dense traffic); a sharp new manoeuvre still gets the calls
-            it needs, where a fixed one to three calls let ``random_200`` runs 63 and
-            126 or ``multi_target`` through AIS come out differently
-            (docs/planning.md).
-        iterations_per_step: solver calls per step after the first (1: the pure
-            real-time iteration; more converge further in strongly nonlinear
-            situations such as close-quarters encounters, at a proportional cost).
-        max_iterations_per_step: extra solver calls are made, up to this many in all,
-            while the plan still violates a hard constraint: the real-time iteration
-            gets a few more SQP steps exactly when an encounter is tight, and none
-            otherwise; or while the plan is far from its own dynamics (see
-            ``max_shooting_gap``).
-        max_shooting_gap: m; extra solver calls (up to ``max_iterations_per_step``)
-            while some stage of the plan is further than this from where the model
-            takes the previous stage under the plan's input (the multiple-shooting
-            gap, in position). One Gauss-Newton step per sample is exact only near
-            the previous plan: after a jump of the reference (the planner's new
-            decision) the iterate had gaps of 20-75 m and its first input drove the
-            ship out of its envelope (8.4 m/s against 6.5 m/s, random_200 run 34).
-            0: off (the default, the source's pure real-time iteration; 5 m fixed
-            random_200 runs 34, 63, 76 and 88 but made run 27 worse,
-            docs/campaigns.md). Not the default yet: in the hard turn of
-            tests/control/test_envelope.py (no rescue solver) the gaps stay at 50-90 m
-            through the extra iterations and one step's QP then fails.
-        rescue_budget_ms: wall time the rescue solver may take in one step, ms: it
-            runs in chunks (the rescue backend's own iteration limit) and stops after
-            the chunk that crosses the budget, or earlier once its plan keeps the
-            domains; the best plan found is used and the step is counted
-            (``rescue_timeouts``) when the budget ran out first.
-        restart_on_plan: a new decision of the COLREGs planner (planned mode:
-            :meth:`NMPCController.restart_from_reference`) restarts the iterate from
-            the planned manoeuvre, with up to ``restart_iterations`` solver calls. One
-            Gauss-Newton step per sample is exact only near the previous plan; the
-            hard domain rows, linearised about the old plan, kept its side of a
-            target: in random_200 run 63 the plan altered 30 deg to starboard for a
-            stand-on target crossing from port, the iterate went on passing astern of
-            it and the ship turned 75 deg to port (rule 17(c)). False: the pure
-            real-time iteration (no effect without a planner).
-        step_budget_ms: wall time of the whole step, ms (None: no limit, the
-            default, so that simulations repeat exactly whatever the machine's load).
-            From the second step on (the first one's warm-up is the start-up, not
-            the loop), once it is spent the step makes no more extra real-time
-            iterations and the rescue stops after its current chunk (or does not
-            start); the best plan at hand is used and the step is counted as a
-            rescue timeout when a domain is still violated. The worst step is then
-            the budget plus one solver call or one rescue chunk: set
-            ``rescue_chunk_iterations`` (1 for the tightest bound) for a real-time
-            loop (docs/benchmarks.md).
-        rescue_max_iterations: the rescue's SQP iterations in one step, at most.
-        rescue_chunk_iterations: SQP iterations per rescue call (0: one call of the
-            rescue solver's own limit, 30, so that the budget cannot stop it: the
-            source scenarios' setting). Chunks of 5 bound the rescue by the budget,
-            but changed the passing side of a crossing where both ships run the NMPC
-            (tests/sim/test_collision_scenarios.py), so they are not the default yet.
-    """
-
-    warmup_iterations: Annotated[int, Field(ge=1, le=100)] = 10
-    restart_iterations: Annotated[int, Field(ge=1, le=100)] = 10
-    restart_gap: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.5
-    iterations_per_step: Annotated[int, Field(ge=1, le=50)] = 1
-    max_iterations_per_step: Annotated[int, Field(ge=1, le=50)] = 4
-    rescue_budget_ms: Annotated[float, Field(gt=0.0, le=10_000.0)] = 250.0
-    step_budget_ms: Annotated[float, Field(gt=0.0, le=10_000.0)] | None = None
-    rescue_max_iterations: Annotated[int, Field(ge=1, le=500)] = 30
-    rescue_chunk_iterations: Annotated[int, Field(ge=0, le=30)] = 0
-    max_shooting_gap: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
-    restart_on_plan: bool = True
-
-
-@dataclass
-class ControlStep:
-    """What one controller step produced.
-
-    Attributes:
-        t: time of the step, s.
-        tau: input to apply, N and N·m (always within the bounds).
-        solution: the solver's result of this step.
-        b_hat: disturbance estimate used in the prediction, earth frame.
-        fallback: True when ``tau`` comes from the previous plan, not this solve.
-        rescued: True when the rescue solver produced this step's plan.
-        last_resort: True when ``tau`` is the safe action (fallback plan used up, or
-            boxed in).
-        boxed_in: True when ``tau`` is the safe action because no safe plan exists
-            (:attr:`SafeAction.boxed_in_steps` plans in a row violated a hard row).
-        step_time: wall time of the whole step (observer, parameters, solve), s.
-        bound_violation: largest violation of the input bounds by the raw solution,
-            relative to the bound magnitude.
-        qp_failures: QP subproblems the QP solver failed in this step, over every
-            solver call (real-time iteration, its retries, extra iterations, rescue).
-        rescue_timeout: the rescue's time budget ran out with the domains still
-            violated (the best plan it found was used when better than the real-time
-            iteration's).
-    """
-
-    t: float
-    tau: FloatArray
-    solution: SolveResult
-    b_hat: FloatArray
-    fallback: bool
-    step_time: float
-    bound_violation: float
-    rescued: bool = False
-    last_resort: bool = False
-    boxed_in: bool = False
-    qp_failures: int = 0
-    rescue_timeout: bool = False
-
-
 class NMPCController:
     """Trajectory-tracking NMPC with optional observer feed-forward.
 
@@ -204,13 +87,18 @@ class NMPCController:
             violates a hard constraint or fails (see :meth:`_rescue`).
         safe_action: the last-resort action once the fallback plan is used up.
         measurement_limits: plausibility bounds of the measured state.
+        wall_clock_deadlines: act on ``schedule.step_budget_ms`` (the live runtime,
+            whose clock is real); False (simulation, the default): the steps over it
+            are only counted, so that no result depends on the machine's load.
 
     Counters: ``failures`` (steps whose input did not come from this step's solve),
     ``last_resort_steps`` (steps with the safe action: failures with the fallback plan
     used up, and boxed-in steps), ``boxed_in_steps`` (steps with the safe action
     because no safe plan exists, see :attr:`SafeAction.boxed_in_steps`), ``rescues``,
-    ``rescue_timeouts`` (rescues stopped by the time budget with the domains still
-    violated), ``qp_failures`` (failed QP subproblems in all solver calls).
+    ``rescue_timeouts`` (rescues that spent their iteration budget, or met a live step
+    deadline, with the domains still violated), ``budget_overruns`` (steps whose wall
+    time exceeded ``step_budget_ms``), ``qp_failures`` (failed QP subproblems in all
+    solver calls).
     """
 
     def __init__(self, description: OcpDescription, backend: SolverBackend,
@@ -219,7 +107,8 @@ class NMPCController:
                  planner: TargetPlanner | None = None,
                  rescue: SolverBackend | None = None,
                  safe_action: SafeAction | None = None,
-                 measurement_limits: MeasurementLimits | None = None) -> None:
+                 measurement_limits: MeasurementLimits | None = None,
+                 wall_clock_deadlines: bool = False) -> None:
         self.description = description.validate()
         self.backend = backend
         self.reference = reference
@@ -227,8 +116,10 @@ class NMPCController:
         self.schedule = schedule or SolveSchedule()
         self.slack_tolerance = slack_tolerance
         self.rescue = rescue
-        self.rescues = 0
-        self.rescue_timeouts = 0
+        self._rescuer = None if rescue is None else Rescue(rescue, self.schedule,
+                                                           slack_tolerance)
+        self.wall_clock_deadlines = wall_clock_deadlines
+        self.budget_overruns = 0
         self.qp_failures = 0
         if planner is not None and description.collision is None:
             raise ConfigError("planner", "the OCP has no collision constraints to fill")
@@ -255,6 +146,16 @@ class NMPCController:
             self.delivered = DeliveredForce(description.actuator, description.limits)
 
     @property
+    def rescues(self) -> int:
+        """Steps whose plan the rescue solver made."""
+        return 0 if self._rescuer is None else self._rescuer.rescues
+
+    @property
+    def rescue_timeouts(self) -> int:
+        """Rescues that spent their budget with a domain still violated."""
+        return 0 if self._rescuer is None else self._rescuer.timeouts
+
+    @property
     def sample_time(self) -> float:
         return self.description.horizon.sample_time
 
@@ -274,46 +175,14 @@ class NMPCController:
         self._last_measurement: tuple[float, tuple[float, float]] | None = None
 
     def reset(self) -> None:
+        """Start a new run: both solvers cold, no plan, the run's counts at zero."""
         self.backend.reset()
+        if self.rescue is not None:  # its last good plan is the previous run's
+            self.rescue.reset()
         self._clear_run()
         self._safe.end()
         if self.delivered is not None:
             self.delivered = DeliveredForce(self.delivered.dynamics, self.description.limits)
-
-    def _check_measurement(self, t: float, x: ArrayLike) -> FloatArray:
-        """The measured state as a (6,) array, or MeasurementError saying what is wrong."""
-        n = N_STATES  # what a ship measures (a lagged prediction adds the force)
-        try:
-            arr = np.array(x, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise MeasurementError(f"x: not a numeric array of shape ({n},): {exc}") from None
-        if arr.shape != (n,):
-            raise MeasurementError(f"x: expected shape ({n},), got {arr.shape}")
-        if not np.isfinite(arr).all():
-            raise MeasurementError(f"x: measurement contains NaN or Inf: {arr.tolist()}")
-        if not math.isfinite(t):
-            raise MeasurementError(f"t: must be finite, got {t!r}")
-        lim = self.measurement_limits
-        u, v, r = float(arr[_U]), float(arr[_V]), float(arr[_R])
-        if abs(u) > lim.max_speed or abs(v) > lim.max_speed:
-            name, value = ("u", u) if abs(u) > lim.max_speed else ("v", v)
-            raise MeasurementError(f"x[{name}]: {value:.6g} m/s is beyond the plausible "
-                                   f"speed {lim.max_speed:g} m/s")
-        if abs(r) > lim.max_yaw_rate:
-            raise MeasurementError(f"x[r]: {r:.6g} rad/s is beyond the plausible rate of turn "
-                                   f"{lim.max_yaw_rate:g} rad/s")
-        if self._last_measurement is not None:
-            t_last, x_last = self._last_measurement
-            if not t > t_last:
-                raise MeasurementError(f"t: {t!r} s does not follow the previous step's "
-                                       f"{t_last!r} s (time must increase)")
-            jump = math.hypot(float(arr[_X]) - x_last[0], float(arr[_Y]) - x_last[1])
-            allowed = lim.max_speed * (t - t_last) + lim.max_jump
-            if jump > allowed:
-                raise MeasurementError(
-                    f"x: position moved {jump:.1f} m in {t - t_last:g} s (more than "
-                    f"{allowed:.1f} m: max_speed * dt + max_jump)")
-        return arr
 
     def stage_parameters(self, t: float, x: FloatArray, b_hat: FloatArray) -> FloatArray:
         """The ``(N+1, n_p)`` stage parameters of a solve at time ``t``."""
@@ -342,12 +211,17 @@ class NMPCController:
         domain; handed to the planner. Targets without a planner are an error.
         """
         start = time.perf_counter()
-        budget = self.schedule.step_budget_ms
-        # the first step's warm-up (before the loop runs) is not held to the budget
-        deadline = math.inf if budget is None or not self._started else start + budget * 1e-3
+        budget_ms = self.schedule.step_budget_ms
+        # the first step's warm-up (before the loop runs) is not held to the budget; in
+        # simulation the budget is only counted (no work depends on the wall clock)
+        budget = math.inf if budget_ms is None or not self._started else budget_ms * 1e-3
+        deadline = start + budget if self.wall_clock_deadlines else math.inf
+        out_of_time = never if deadline == math.inf else (
+            lambda: time.perf_counter() >= deadline)
         qp_before, timeouts = self.qp_failures, self.rescue_timeouts
-        targets = _checked_targets(targets)
-        state = self._check_measurement(float(t), x)
+        targets = checked_targets(targets)
+        state = check_measurement(float(t), x, self.measurement_limits,
+                                  self._last_measurement)
         self._last_measurement = (float(t), (float(state[_X]), float(state[_Y])))
         if self.planner is not None:
             self.planner.update(t, state.copy(), targets)
@@ -384,7 +258,7 @@ class NMPCController:
                     and solution.constraint_slack <= self.slack_tolerance
                     and self._shooting_gap(solution, params) <= plan.restart_gap):
                 break  # the restarted plan is on its own dynamics: converged enough
-            if time.perf_counter() >= deadline:  # the rescue below counts what is left
+            if out_of_time():  # live only; the rescue below counts what is left
                 break
             again = self._call(self.backend.solve_again, state, params)
             if not again.success:
@@ -396,8 +270,15 @@ class NMPCController:
             calls += 1
         self._started = True
         rescued = False
-        if self.rescue is not None and self._needs_rescue(solution):
-            solution, rescued = self._rescue(state, params, solution, self.rescue, deadline)
+        if self._rescuer is not None and self._needs_rescue(solution):
+            solution, rescued = self._rescuer.attempt(
+                state, params, solution, self._shifted_plan(), self._call,
+                lambda c: c.finite and self._bound_violation(c.u0) <= 1e-6, out_of_time)
+            if rescued:  # the main solver continues from the rescued plan
+                try:
+                    self.backend.warm_start(state, solution.X, solution.U)
+                except Exception:  # the main solver then starts cold at the next step
+                    self._reset_backend()
         violation = self._bound_violation(solution.u0)
         good = solution.success and solution.finite and violation <= 1e-6
         last_resort = boxed_in = False
@@ -428,11 +309,14 @@ class NMPCController:
             self._reset_backend()
             fallback = True
         self._last_tau = tau
+        step_time = time.perf_counter() - start
+        over = step_time > budget
+        self.budget_overruns += int(over)
         return ControlStep(t=t, tau=tau, solution=solution, b_hat=b_hat, fallback=fallback,
-                           step_time=time.perf_counter() - start, bound_violation=violation,
+                           step_time=step_time, bound_violation=violation,
                            rescued=rescued, last_resort=last_resort, boxed_in=boxed_in,
                            qp_failures=self.qp_failures - qp_before,
-                           rescue_timeout=self.rescue_timeouts > timeouts)
+                           rescue_timeout=self.rescue_timeouts > timeouts, over_budget=over)
 
     def restart_from_reference(self) -> None:
         """The reference has changed to a new manoeuvre (the COLREGs planner's new
@@ -526,58 +410,6 @@ class NMPCController:
         return (not solution.success or not solution.finite
                 or solution.constraint_slack > self.slack_tolerance)
 
-    def _rescue(self, state: FloatArray, params: FloatArray, solution: SolveResult,
-                rescue: SolverBackend, deadline: float = math.inf) -> tuple[SolveResult, bool]:
-        """Converge the step with the rescue solver, from the best plan at hand.
-
-        Used when the real-time iteration ends with a plan that violates a domain or
-        fails: close encounters are where one Gauss-Newton step per sample is least
-        reliable. The rescue starts from the real-time iteration's plan, or from the
-        last good plan shifted to this sample when that failed (starting from the
-        shifted plan even when it had kept every domain let the domains overlap in a
-        crossing where the target runs its own NMPC, so that the target was not where
-        the plan had predicted it: tests/sim/test_collision_scenarios.py). It runs in
-        chunks of its own iteration limit until it converges or its QP fails,
-        ``rescue_max_iterations`` are spent or the chunk that crosses
-        ``rescue_budget_ms`` ends (the worst case is the budget plus one chunk). The
-        best of its plans (smallest domain violation; of those keeping the domains,
-        the latest) is taken when it is
-        finite and keeps the domains better than the real-time iteration's; the main
-        solver then continues from it. ``deadline`` (``time.perf_counter`` s): the
-        step's budget; spent already, the rescue does not start (a timeout).
-        """
-        if time.perf_counter() >= deadline:
-            self.rescue_timeouts += 1
-            solution.message = f"{solution.message}; step budget spent before the rescue"
-            return solution, False
-        previous = self._shifted_plan()
-        if solution.success and solution.finite:
-            X, U = solution.X, solution.U
-        elif previous is not None:
-            X, U = previous
-        else:
-            return solution, False
-        try:
-            rescue.warm_start(state, X, U)
-        except Exception as exc:  # a broken rescue leaves the step to the fallback
-            solution.message = f"{solution.message}; rescue warm start raised {exc}"
-            return solution, False
-        candidate = self._budgeted(rescue, state, params, deadline)
-        usable = candidate.finite and self._bound_violation(candidate.u0) <= 1e-6
-        better = (not solution.success or not solution.finite
-                  or candidate.constraint_slack < solution.constraint_slack)
-        if not (usable and better):
-            return solution, False
-        candidate.success = True
-        candidate.message = f"rescued ({candidate.message})"
-        candidate.solve_time += solution.solve_time
-        try:
-            self.backend.warm_start(state, candidate.X, candidate.U)
-        except Exception:  # the main solver then starts cold at the next step
-            self._reset_backend()
-        self.rescues += 1
-        return candidate, True
-
     def _shifted_plan(self) -> tuple[FloatArray, FloatArray] | None:
         """The last good plan moved on to this sample (full length), or None."""
         if self._plan is None:
@@ -586,40 +418,6 @@ class NMPCController:
         for _ in range(self._plan_age + 1):  # however old the plan is
             X, U = shifted(X, U)
         return X, U
-
-    def _budgeted(self, rescue: SolverBackend, state: FloatArray,
-                  params: FloatArray, deadline: float = math.inf) -> SolveResult:
-        """The rescue's best plan within the time and iteration budget (and the
-        step's ``deadline``, ``time.perf_counter`` s)."""
-        schedule = self.schedule
-        start = time.perf_counter()
-        budget = min(schedule.rescue_budget_ms * 1e-3, deadline - start)
-        best = chunk = self._call(rescue.solve_again, state, params)
-        iterations, spent = max(1, chunk.iterations), chunk.solve_time
-        while True:
-            if chunk.success or not chunk.finite or chunk.qp_failures > 0:
-                # converged, or broken (its QP failed even after the backend's retry):
-                # more iterations from here will not help. A plan that keeps the
-                # domains but has not converged goes on while the budget lasts (the
-                # chunked rescue then ends where the unchunked one would)
-                break
-            if iterations >= schedule.rescue_max_iterations:
-                break
-            if time.perf_counter() - start >= budget:
-                if best.constraint_slack > self.slack_tolerance:
-                    self.rescue_timeouts += 1
-                    best.message = f"{best.message}; rescue budget spent"
-                break
-            chunk = self._call(rescue.solve_again, state, params)
-            iterations += max(1, chunk.iterations)
-            spent += chunk.solve_time
-            safe = chunk.constraint_slack <= self.slack_tolerance
-            if chunk.finite and (not best.finite or safe
-                                 or chunk.constraint_slack < best.constraint_slack):
-                best = chunk  # the smallest violation; of safe plans, the latest
-        best.iterations = iterations
-        best.solve_time = spent
-        return best
 
     @property
     def last_stage_params(self) -> FloatArray:
@@ -667,20 +465,3 @@ class NMPCController:
             self._plan_age += 1
             return self._plan[1][self._plan_age].copy(), False
         return self._safe.input(state, self._lower, self._upper), True
-
-
-def _checked_targets(targets: object) -> list[TargetTrack]:
-    """``targets`` as a list of :class:`TargetTrack`; :class:`MeasurementError` otherwise
-    (e.g. bare ``[north, east, v_north, v_east, heading]`` rows)."""
-    if type(targets) is tuple and not targets:  # the tracking step: no targets
-        return []
-    if isinstance(targets, TargetTrack) or not isinstance(targets, Sequence | np.ndarray):
-        raise MeasurementError(f"targets: expected a sequence of TargetTrack, got "
-                               f"{type(targets).__name__}")
-    for i, target in enumerate(targets):
-        if not isinstance(target, TargetTrack):
-            raise MeasurementError(
-                f"targets[{i}]: expected a TargetTrack (id, position, velocity, heading, "
-                f"domain), got {type(target).__name__}; build one with "
-                "TargetTrack.from_course_speed or TargetTrack.from_vessel_state")
-    return list(targets)

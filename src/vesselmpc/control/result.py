@@ -1,4 +1,5 @@
-"""What a solver returns: one status-carrying object per solve."""
+"""What a solver returns (:class:`SolveResult`, one per solve) and what a controller
+step produced (:class:`ControlStep`)."""
 
 from __future__ import annotations
 
@@ -49,3 +50,45 @@ class SolveResult:
     def finite(self) -> bool:
         return bool(np.all(np.isfinite(self.u0)) and np.all(np.isfinite(self.X))
                     and np.all(np.isfinite(self.U)))
+
+
+@dataclass
+class ControlStep:
+    """What one controller step produced.
+
+    Attributes:
+        t: time of the step, s.
+        tau: input to apply, N and N·m (always within the bounds).
+        solution: the solver's result of this step.
+        b_hat: disturbance estimate used in the prediction, earth frame.
+        fallback: True when ``tau`` comes from the previous plan, not this solve.
+        rescued: True when the rescue solver produced this step's plan.
+        last_resort: True when ``tau`` is the safe action (fallback plan used up, or
+            boxed in).
+        boxed_in: True when ``tau`` is the safe action because no safe plan exists
+            (:attr:`SafeAction.boxed_in_steps` plans in a row violated a hard row).
+        step_time: wall time of the whole step (observer, parameters, solve), s.
+        bound_violation: largest violation of the input bounds by the raw solution,
+            relative to the bound magnitude.
+        qp_failures: QP subproblems the QP solver failed in this step, over every
+            solver call (real-time iteration, its retries, extra iterations, rescue).
+        rescue_timeout: the rescue spent its budget (``rescue_max_iterations``, or
+            a live step deadline) with the domains still violated (the best plan it
+            found was used when better than the real-time iteration's).
+        over_budget: the step's wall time exceeded ``step_budget_ms`` (counted, in
+            simulation never acted on).
+    """
+
+    t: float
+    tau: FloatArray
+    solution: SolveResult
+    b_hat: FloatArray
+    fallback: bool
+    step_time: float
+    bound_violation: float
+    rescued: bool = False
+    last_resort: bool = False
+    boxed_in: bool = False
+    qp_failures: int = 0
+    rescue_timeout: bool = False
+    over_budget: bool = False

@@ -20,7 +20,6 @@ from vesselmpc.ais.tracker import TrackerConfig
 from vesselmpc.charts.schema import ChartConfig
 from vesselmpc.colav import colregs, domains
 from vesselmpc.control.backends import DEFAULT_BACKEND, BackendName
-from vesselmpc.control.controller import SolveSchedule
 from vesselmpc.control.envelope import Envelope
 from vesselmpc.control.ocp import (
     CheckPoints,
@@ -32,6 +31,7 @@ from vesselmpc.control.ocp import (
     TrackingWeights,
 )
 from vesselmpc.control.safety import SafeAction
+from vesselmpc.control.schedule import SolveSchedule
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.models import parameters as vessel_parameters
@@ -354,7 +354,7 @@ class ObserverConfig(Strict):
 
 class ControllerConfig(SolveSchedule):
     """The NMPC: backend, horizon, weights, bounds, observer and course-angle cost, and
-    the solver calls per step (:class:`~vesselmpc.control.controller.SolveSchedule`).
+    the solver calls per step (:class:`~vesselmpc.control.schedule.SolveSchedule`).
 
     ``backend`` is one of the registered solver backends (``acados``, ``ipopt``);
     ``safe_action`` is what the controller does once a run of failed solves has used up

@@ -21,8 +21,9 @@ from vesselmpc.control.backends import (
     make_backend,
     rescue_options,
 )
-from vesselmpc.control.controller import NMPCController, SolveSchedule, TargetPlanner
+from vesselmpc.control.controller import NMPCController, TargetPlanner
 from vesselmpc.control.ocp import CollisionSettings, OcpDescription
+from vesselmpc.control.schedule import SolveSchedule
 from vesselmpc.environment import (
     BiasModel,
     ConstantBias,

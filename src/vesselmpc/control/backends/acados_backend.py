@@ -84,7 +84,7 @@ class AcadosBackend(BackendBase):
     # a converging SQP with line search for the steps the real-time iteration leaves
     # with a violated domain (see NMPCController._rescue); each call makes at most
     # chunk_iterations iterations, continuing from the last, so that the controller
-    # can stop at its time budget between calls (controller.rescue_chunk_iterations;
+    # can stop at its budget between calls (controller.rescue_chunk_iterations;
     # None: one call of max_iter)
     rescue_options: ClassVar[dict[str, Any] | None] = {
         "nlp_solver": "SQP", "max_iter": 30, "tol": 1e-4, "tol_stat": 1e-2,
@@ -315,7 +315,7 @@ class AcadosBackend(BackendBase):
             self._load_iterate(x0, *self.initial_guess(x0, shift=False))
         result = self._run()
         # an SQP chunk that ran out of iterations (status 2) is continued by the next
-        # call from where it stopped, not restarted (see NMPCController._budgeted)
+        # call from where it stopped, not restarted (see vesselmpc.control.rescue.Rescue)
         chunk_end = self.chunk_iterations is not None and result.status == 2 and result.finite
         if not result.success and not chunk_end and self.last_good is not None:
             # An occasional RTI QP fails numerically (HPIPM NaN); one retry from the

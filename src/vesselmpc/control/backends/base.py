@@ -117,9 +117,11 @@ class BackendBase(ABC):
         self._has_iterate = True
 
     def reset(self) -> None:
-        """Forget the previous solution (the next solve starts cold)."""
+        """Forget the previous solution (the next solve starts cold, exactly as a new
+        backend's: the applied input of a previous run is forgotten too)."""
         self._last_good = None
         self._has_iterate = False
+        self._u_prev = np.zeros(self.n_inputs)
         self._forget()
 
     # -- for subclasses ----------------------------------------------------------------
