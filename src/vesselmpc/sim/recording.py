@@ -21,8 +21,8 @@ Control grid (one row per NMPC step, ``K`` steps):
     controller saw it (0: seen directly, NaN: not heard yet or dropped),
     ``track_reports`` (K, n_targets) reports accepted so far, ``qp_failures`` (K,)
     QP subproblems the QP solver failed in the step (all solver calls, recovered or
-    not), ``rescue_timeout`` (K,) bool the rescue's time budget ran out with the
-    domains still violated.
+    not), ``rescue_timeout`` (K,) bool the rescue spent its budget (SQP iterations)
+    with the domains still violated.
 Fine grid (the plant's step, ``n`` samples):
     ``fine_t`` (n,), ``fine_x`` (n, 6), ``fine_tau`` (n, 2) delivered input,
     ``fine_w`` (n, 10) environment vector, ``targets_fine`` (n_targets, n, 5) rows
