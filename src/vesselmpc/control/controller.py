@@ -84,7 +84,7 @@ class NMPCController:
             (collision avoidance; needs an OCP with collision settings).
         rescue: a converging solver for the same OCP (e.g. acados SQP with line
             search), called when the real-time iteration ends with a plan that
-            violates a hard constraint or fails (see :meth:`_rescue`).
+            violates a hard constraint or fails (:class:`~vesselmpc.control.rescue.Rescue`).
         safe_action: the last-resort action once the fallback plan is used up.
         measurement_limits: plausibility bounds of the measured state.
         wall_clock_deadlines: act on ``schedule.step_budget_ms`` (the live runtime,
@@ -175,7 +175,7 @@ class NMPCController:
         self._last_measurement: tuple[float, tuple[float, float]] | None = None
 
     def reset(self) -> None:
-        """Start a new run: both solvers cold, no plan, the run's counts at zero."""
+        """Start a new run: both solvers cold, no plan (the cumulative counts stay)."""
         self.backend.reset()
         if self.rescue is not None:  # its last good plan is the previous run's
             self.rescue.reset()
