@@ -154,7 +154,7 @@ def build_controller(scenario: schema.Scenario, description: OcpDescription, bac
     options = rescue_options(backend)
     if avoidance is not None and scenario.controller.rescue and options is not None:
         # a converging solver for the steps the real-time iteration leaves with a
-        # violated domain (see NMPCController._rescue); the same registry name, so
+        # violated domain (see vesselmpc.control.rescue.Rescue); the same registry name, so
         # that a caching wrapper ("cached:acados") applies to it too
         chunk = scenario.controller.rescue_chunk_iterations
         if chunk and "chunk_iterations" in options:  # one rescue call: this many iterations

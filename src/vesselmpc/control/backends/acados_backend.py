@@ -82,7 +82,7 @@ class AcadosBackend(BackendBase):
     name = "acados"
     accepts_qp_tolerance: ClassVar[bool] = True
     # a converging SQP with line search for the steps the real-time iteration leaves
-    # with a violated domain (see NMPCController._rescue); each call makes at most
+    # with a violated domain (see vesselmpc.control.rescue.Rescue); each call makes at most
     # chunk_iterations iterations, continuing from the last, so that the controller
     # can stop at its budget between calls (controller.rescue_chunk_iterations;
     # None: one call of max_iter)
