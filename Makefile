@@ -26,7 +26,7 @@ check-stack: $(STAMP)
 	$(PY) tools/check_stack.py
 
 lint: $(STAMP)
-	$(PY) -m ruff check src tests bench tools examples
+	$(PY) -m ruff check src tests tools examples
 
 typecheck: $(STAMP)
 	$(PY) -m mypy
@@ -46,7 +46,7 @@ demo: $(STAMP)
 	$(PY) -m vesselmpc demo --out out
 
 bench: $(STAMP)
-	$(PY) bench/bench_tracking.py
+	$(VENV)/bin/vesselmpc bench
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache

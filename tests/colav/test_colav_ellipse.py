@@ -260,7 +260,7 @@ def test_scaled_constraints_and_gradients_are_well_conditioned() -> None:
 
 def test_exact_test_on_a_fine_grid_equals_the_pairwise_answers() -> None:
     # one vectorised call over 15000 pairs gives each pair's own answer (the speed of
-    # that call is measured by bench/bench_geometry.py, not here)
+    # that call is measured by `vesselmpc bench --suite geometry`, not here)
     own, tgt = random_pairs(15000, seed=8)
     methods: tuple[Literal["descartes", "roots"], ...] = ("descartes", "roots")
     for method in methods:

@@ -82,7 +82,7 @@ def test_ellipse_clearance_on_known_cases() -> None:
 
 
 def test_clearance_sign_agrees_with_brute_force_over_a_large_batch() -> None:
-    # (the speed of the batch is measured by bench/bench_geometry.py)
+    # (the speed of the batch is measured by `vesselmpc bench --suite geometry`)
     rng = np.random.default_rng(1)
     n = 15000
     own = EllipticDisk(0.0, 0.0, rng.uniform(-np.pi, np.pi, n), 96.0, 13.5)

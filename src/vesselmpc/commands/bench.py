@@ -1,11 +1,11 @@
 """``vesselmpc bench``: the benchmarks (tracking by default, collision, scale, planner,
-charts)."""
+charts, slots, geometry)."""
 
 from __future__ import annotations
 
 import argparse
 
-from vesselmpc.benchmarks import charts, collision, planner, scale, tracking
+from vesselmpc.benchmarks import charts, collision, geometry, planner, scale, slot_fill, tracking
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -19,16 +19,21 @@ def _run(args: argparse.Namespace) -> int:
         return planner.main_from_args(args)
     if args.suite == "charts":
         return charts.main_from_args(args)
+    if args.suite == "slots":
+        return slot_fill.main_from_args(args)
+    if args.suite == "geometry":
+        return geometry.main_from_args(args)
     return tracking.main_from_args(args)
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = subparsers.add_parser(
         "bench", help="time the controllers: tracking (acados vs IPOPT), collision avoidance "
-        "(1 or 10 targets; 1 to 30: scale), the COLREGs planner or the chart (0 to 100 "
-        "polygons against open sea)")
+        "(1 or 10 targets; 1 to 30: scale), the COLREGs planner, the chart (0 to 100 "
+        "polygons against open sea), the chart's slot fill alone (slots) or the domain "
+        "geometry (geometry)")
     parser.add_argument("--suite", choices=["tracking", "collision", "scale", "planner",
-                                            "charts"],
+                                            "charts", "slots", "geometry"],
                         default="tracking")
     tracking.add_arguments(parser)
     parser.add_argument("--domain", action="append", choices=["circle", "ellipse"],
@@ -37,4 +42,5 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                         help="collision, scale and charts suites: simulated seconds per run")
     scale.add_arguments(parser)
     charts.add_arguments(parser)
+    geometry.add_arguments(parser)
     parser.set_defaults(func=_run)

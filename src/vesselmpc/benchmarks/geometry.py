@@ -1,4 +1,4 @@
-"""Ship-domain geometry benchmark: ``python bench/bench_geometry.py [--json] [--repeats N]``.
+"""Ship-domain geometry benchmark: ``vesselmpc bench --suite geometry [--json] [--repeats N]``.
 
 Times the vectorised domain tests over one batch of pairs (15000 by default, the
 size of a fine-grid check of a long run): the exact ellipse test of Theorem B.1 in
@@ -12,7 +12,6 @@ the same run, the closed-form exact test. The former timed unit tests asked for 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from collections.abc import Callable
 from typing import Any
@@ -70,14 +69,15 @@ def format_result(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--pairs", type=int, default=15000)
-    parser.add_argument("--repeats", type=int, default=20)
-    parser.add_argument("--json", action="store_true",
-                        help="print the figures as one JSON document (the only output)")
-    args = parser.parse_args()
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--pairs`` and ``--repeats``; ``--json`` is shared with the other suites."""
+    parser.add_argument("--pairs", type=int, default=15000,
+                        help="geometry suite: ship pairs per call")
+    parser.add_argument("--repeats", type=int, default=20, help="geometry suite: timed calls")
+
+
+def main_from_args(args: argparse.Namespace) -> int:
     result = run_geometry_benchmark(args.pairs, args.repeats)
     print(dumps(result) if args.json else format_result(result))
-    sys.exit(0)
+    return 0

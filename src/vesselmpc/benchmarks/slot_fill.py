@@ -1,6 +1,6 @@
 """Chart benchmark: cost of filling the NMPC's obstacle slots per control step.
 
-``python bench/bench_charts.py [--json] [--steps 300]``
+``vesselmpc bench --suite slots [--json] [--steps 300] [--reach 500]``
 
 A ship runs straight at 5 m/s through a 4 km x 4 km area holding 0, 10 or 100 islands
 (random 10-gons of 20-80 m radius, none within 120 m of the track, buffered by a
@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 
 import numpy as np
@@ -106,12 +105,9 @@ def _case(field: ObstacleField, steps: int, reach: float,
             "buffered_segments": len(field.seg_start)}
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", action="store_true", help="one JSON document on stdout")
-    parser.add_argument("--steps", type=int, default=300, help="control steps per case")
-    parser.add_argument("--reach", type=float, default=500.0, help="reach of the slots, m")
-    args = parser.parse_args(argv)
+def main_from_args(args: argparse.Namespace) -> int:
+    steps = getattr(args, "steps", None) or 300
+    reach = float((getattr(args, "reach", None) or [500.0])[0])
     load_kernel()  # the compiled pass, as ChartSlots does when a controller is built
     rng = np.random.default_rng(15)
     near = _islands(rng, 100, -AREA / 2, AREA / 2, 120.0)
@@ -124,20 +120,20 @@ def main(argv: list[str] | None = None) -> int:
     results = {}
     for name, obstacles in cases.items():
         field = ObstacleField(Chart(tuple(obstacles)), 5.0, 0.0, SAFETY)
-        results[name] = _case(field, args.steps, args.reach)
+        results[name] = _case(field, steps, reach)
     fjord = ObstacleField(read_geojson(resolve_chart("fjord_approach")), 5.0, 1.0, 50.0)
     track = _along(FJORD_ROUTE, SPEED * TS)
-    results["fjord_approach route"] = _case(fjord, len(track) - N, args.reach,
+    results["fjord_approach route"] = _case(fjord, len(track) - N, reach,
                                             track)
     base = results["0 islands"]["median_ms"]
     for r in results.values():
         r["median_ratio_to_0"] = r["median_ms"] / base
-    setup = {"N": N, "Ts_s": TS, "slots": SLOTS, "reach_m": args.reach, "safety_m": SAFETY,
-             "area_m": AREA, "steps": args.steps}
+    setup = {"N": N, "Ts_s": TS, "slots": SLOTS, "reach_m": reach, "safety_m": SAFETY,
+             "area_m": AREA, "steps": steps}
     if args.json:
         print(json.dumps({"benchmark": "charts_slot_fill", "setup": setup, "results": results}))
         return 0
-    print(f"slot fill per step (N = {N}, K = {SLOTS}, reach {args.reach:g} m), {args.steps} steps; "
+    print(f"slot fill per step (N = {N}, K = {SLOTS}, reach {reach:g} m), {steps} steps; "
           "preliminary (shared machine)")
     print("wall clock, and the thread's CPU time (without the waits of a loaded machine)")
     print(f"{'case':<28} {'median':>8} {'p99':>8} {'max':>8} | {'cpu med':>8} {'cpu p99':>8} "
@@ -150,7 +146,3 @@ def main(argv: list[str] | None = None) -> int:
     print("times in ms; active: mean number of filled slots per step (of "
           f"{(N + 1) * SLOTS})")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
