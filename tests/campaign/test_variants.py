@@ -13,7 +13,8 @@ from campaign_specs import small_campaign
 from vesselmpc.campaign import results
 from vesselmpc.campaign.config import load_campaign_spec, validate_campaign_spec
 from vesselmpc.campaign.runner import run_campaign
-from vesselmpc.encounters.generator import GeneratedScenario, TargetDraw
+from vesselmpc.encounters.draws import TargetDraw
+from vesselmpc.encounters.generator import GeneratedScenario
 from vesselmpc.errors import ConfigError
 
 SWEEP = small_campaign("sweep", seed=11, runs=2, extra="""

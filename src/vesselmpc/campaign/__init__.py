@@ -14,9 +14,9 @@ they are used.
 """
 
 from vesselmpc.campaign.config import CampaignSpec, load_campaign_spec, validate_campaign_spec
+from vesselmpc.encounters.draws import TargetDraw
 from vesselmpc.encounters.generator import (
     GeneratedScenario,
-    TargetDraw,
     generate_scenario,
     generate_scenarios,
     write_scenarios,

@@ -38,7 +38,6 @@ from typing import Any
 import numpy as np
 
 from vesselmpc.colav.colregs import ColregsConfig, classify_geometry
-from vesselmpc.colav.track import TargetTrack
 from vesselmpc.conventions import wrap_angle
 from vesselmpc.encounters import waters
 from vesselmpc.encounters.avoidability import (
@@ -46,6 +45,7 @@ from vesselmpc.encounters.avoidability import (
     check_avoidable,
     contact_distance,
 )
+from vesselmpc.encounters.draws import TargetDraw
 from vesselmpc.encounters.settings import (
     ENCOUNTER_TYPES,
     ChartLane,
@@ -62,33 +62,6 @@ from vesselmpc.scenario.loader import apply_override, validate_scenario
 from vesselmpc.scenario.schema import Scenario
 
 """Table 7.1 of the source: Tp = 200 s with N = 40 (the base of generated scenarios)."""
-
-
-@dataclass(frozen=True)
-class TargetDraw:
-    """What was drawn for one target, and what follows from it (SI, deg in ``*_deg``)."""
-
-    id: str
-    encounter: EncounterType
-    bearing_deg: float
-    speed_ratio: float
-    tcpa: float
-    dcpa: float
-    dcpa_fraction: float
-    side: int
-    north: float
-    east: float
-    course_deg: float
-    speed: float
-    initial_range: float
-    initial_bearing_deg: float
-    initial_aspect_deg: float
-    manoeuvres: tuple[dict[str, float], ...] = ()
-
-    def track(self) -> TargetTrack:
-        """The drawn target as a constant-velocity track (start position, course, speed)."""
-        return TargetTrack.from_course_speed(self.id, (self.north, self.east),
-                                             math.radians(self.course_deg), self.speed)
 
 
 @dataclass(frozen=True)

@@ -29,9 +29,9 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 from vesselmpc.colav.colregs import ColregsConfig, classify_geometry
 from vesselmpc.conventions import wrap_angle
 from vesselmpc.encounters.avoidability import check_avoidable
+from vesselmpc.encounters.draws import TargetDraw
 from vesselmpc.encounters.generator import (
     GeneratedScenario,
-    TargetDraw,
     _digest,
     _scenario_data,
 )

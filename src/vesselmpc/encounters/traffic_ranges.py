@@ -10,13 +10,9 @@ each naming the field as written in the file (camelCase, list indices).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
+from vesselmpc.encounters.traffic_format import TrafficSituation, TSShip, ship_start
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import geodesic_distance
-
-if TYPE_CHECKING:
-    from vesselmpc.encounters.traffic_situation import TrafficSituation, TSShip
 
 MAX_ABS_LATITUDE_DEG = 85.0
 """Own-ship latitude beyond which the local frame is refused, deg."""
@@ -52,7 +48,6 @@ def _ship_fields(origin: tuple[float, float], ship: TSShip, where: str, source: 
 
 def check_ranges(ts: TrafficSituation, source: str) -> None:
     """:class:`ConfigError` for a position or speed outside the ranges above."""
-    from vesselmpc.encounters.traffic_situation import ship_start
 
     own = ship_start(ts.own_ship, "ownShip")
     if abs(own.lat) > MAX_ABS_LATITUDE_DEG:

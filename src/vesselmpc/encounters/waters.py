@@ -27,7 +27,7 @@ from vesselmpc.evaluation.grounding import grounding_summary
 from vesselmpc.sim.recording import SimulationRecord
 
 if TYPE_CHECKING:
-    from vesselmpc.encounters.generator import TargetDraw
+    from vesselmpc.encounters.draws import TargetDraw
     from vesselmpc.encounters.settings import ChartLane, ChartWaters
 
 
