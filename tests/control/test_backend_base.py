@@ -160,7 +160,7 @@ def test_the_qp_tolerance_goes_only_to_a_backend_that_solves_qps() -> None:
 def test_schema_rejects_an_unknown_backend_listing_the_registry() -> None:
     from pydantic import ValidationError
 
-    from vesselmpc.scenario.schema import ControllerConfig
+    from vesselmpc.scenario.controller import ControllerConfig
 
     with pytest.raises(ValidationError, match=r"unknown backend 'osqp'.*\['acados', 'ipopt'\]"):
         ControllerConfig(backend="osqp")

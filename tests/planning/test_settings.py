@@ -12,8 +12,8 @@ from vesselmpc.paths import resolve_scenario
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.settings import CostWeights, PlannerSettings
 from vesselmpc.planning.target_motion import TargetMotionSettings
+from vesselmpc.scenario.collision import PlannerConfig
 from vesselmpc.scenario.loader import load_scenario
-from vesselmpc.scenario.schema import PlannerConfig
 from vesselmpc.sim.planning_setup import planner_settings
 
 

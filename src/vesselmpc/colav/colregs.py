@@ -72,7 +72,7 @@ class ColregsConfig:
     how own ship answers a situation (read by :mod:`vesselmpc.planning.slots`).
 
     The scenario section ``[collision.colregs]`` builds this object
-    (:meth:`vesselmpc.scenario.schema.ColregsSection.build`).
+    (:meth:`vesselmpc.scenario.collision.ColregsSection.build`).
 
     Attributes:
         enabled: False switches the COLREGs side rows off (situations are still

@@ -25,7 +25,8 @@ from vesselmpc.charts import (
 from vesselmpc.errors import ConfigError
 from vesselmpc.paths import chart_dir, resolve_chart
 from vesselmpc.scenario import vessels
-from vesselmpc.scenario.schema import Scenario, WaypointsReference
+from vesselmpc.scenario.schema import Scenario
+from vesselmpc.scenario.ships import WaypointsReference
 
 
 def scenario_chart(config: ChartConfig, source: str) -> Chart:

@@ -46,20 +46,27 @@ from vesselmpc.observers import ContinuousNDO, DiscreteNDO
 from vesselmpc.observers.actuator_estimate import DeliveredForceObserver
 from vesselmpc.planning.slots import CollisionAvoidance
 from vesselmpc.scenario import schema
+from vesselmpc.scenario.environment import (
+    BiasConfig,
+    ConstantBiasConfig,
+    PiecewiseBiasConfig,
+    SinusoidBiasConfig,
+)
+from vesselmpc.scenario.ships import ActuatorConfig, VirtualVesselReference
 from vesselmpc.scenario.vessels import input_limits, own_vessel, resolve_vessel
 from vesselmpc.sim.controlled_target import ControlledTarget
 from vesselmpc.sim.plant import ModelPlant, Simulator
 from vesselmpc.targets.motion import Manoeuvre, TargetShip, target_from_course
 
 
-def build_bias(cfg: schema.BiasConfig | None) -> BiasModel | None:
+def build_bias(cfg: BiasConfig | None) -> BiasModel | None:
     if cfg is None:
         return None
-    if isinstance(cfg, schema.ConstantBiasConfig):
+    if isinstance(cfg, ConstantBiasConfig):
         return ConstantBias(cfg.value)
-    if isinstance(cfg, schema.PiecewiseBiasConfig):
+    if isinstance(cfg, PiecewiseBiasConfig):
         return PiecewiseBias(cfg.times, cfg.values, cfg.period)
-    if isinstance(cfg, schema.SinusoidBiasConfig):
+    if isinstance(cfg, SinusoidBiasConfig):
         return SinusoidBias(cfg.amplitude, cfg.omega, np.radians(cfg.phase_deg), cfg.offset)
     return RandomWalkBias(cfg.mean, cfg.sigma, cfg.seed, cfg.time_constant)
 
@@ -89,7 +96,7 @@ def build_environment(scenario: schema.Scenario, plant_spec: VesselSpec) -> Envi
 
 def build_reference(scenario: schema.Scenario) -> Reference:
     ref = scenario.reference
-    if isinstance(ref, schema.VirtualVesselReference):
+    if isinstance(ref, VirtualVesselReference):
         return VirtualVessel(own_vessel(scenario), ref.initial.vector(), [ref.tau_u, ref.tau_r],
                              duration=scenario.scenario.duration
                              + scenario.controller.horizon.duration + 10.0)
@@ -97,7 +104,7 @@ def build_reference(scenario: schema.Scenario) -> Reference:
                              start_time=ref.start_time)
 
 
-def actuator_dynamics(cfg: schema.ActuatorConfig) -> ActuatorDynamics:
+def actuator_dynamics(cfg: ActuatorConfig) -> ActuatorDynamics:
     """The lag and rate limits of an ``[...actuator]`` section."""
     return cfg.build()
 

@@ -26,6 +26,8 @@ from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.scenario import schema
 from vesselmpc.scenario.chart import scenario_field
+from vesselmpc.scenario.collision import PlannerConfig
+from vesselmpc.scenario.ships import WaypointsReference
 
 FloatArray = NDArray[np.float64]
 
@@ -59,7 +61,7 @@ class PlanningSetup:
         return changed
 
 
-def planner_settings(cfg: schema.PlannerConfig) -> PlannerSettings:
+def planner_settings(cfg: PlannerConfig) -> PlannerSettings:
     """The runtime settings of a ``[collision.planner]`` section."""
     return PlannerSettings(
         horizon=cfg.horizon, time_step=cfg.time_step,
@@ -88,7 +90,7 @@ def build_planning(scenario: schema.Scenario, vessel: VesselSpec, nominal: Refer
         return None
     settings = planner_settings(cfg.planner)
     ref = scenario.reference
-    if isinstance(nominal, WaypointReference) and isinstance(ref, schema.WaypointsReference):
+    if isinstance(nominal, WaypointReference) and isinstance(ref, WaypointsReference):
         route, speed = Route(ref.waypoints), float(ref.speed)
     else:
         end = scenario.scenario.duration + settings.horizon
