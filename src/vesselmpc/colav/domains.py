@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import StrEnum
-from typing import Any
+from typing import Any, Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -43,6 +43,31 @@ def _positive(field: str, value: object) -> float:
             or not math.isfinite(value) or value <= 0.0:
         raise ConfigError(field, f"must be a positive finite number of metres, got {value!r}")
     return float(value)
+
+
+class EllipseSizes(Protocol):
+    """A settings section that gives an ellipse's semi-axes (m; None: not given)."""
+
+    @property
+    def semi_major(self) -> float | None: ...
+
+    @property
+    def semi_minor(self) -> float | None: ...
+
+
+SizesT = TypeVar("SizesT", bound=EllipseSizes)
+
+
+def checked_axes(sizes: SizesT) -> SizesT:
+    """``sizes`` if it gives both semi-axes or neither, the minor one not exceeding the
+    major one (which lies along the heading); else ValueError. The validator of the
+    settings sections that give a domain's sizes."""
+    if (sizes.semi_major is None) != (sizes.semi_minor is None):
+        raise ValueError("give both semi_major and semi_minor (or neither)")
+    if sizes.semi_major is not None and sizes.semi_minor is not None \
+            and sizes.semi_minor > sizes.semi_major:
+        raise ValueError("semi_minor must not exceed semi_major")
+    return sizes
 
 
 @dataclass(frozen=True)

@@ -14,15 +14,13 @@ import math
 from typing import Annotated
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
 from vesselmpc.conventions import FloatArray, InputIndex, StateIndex
-
-_Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
-_NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+from vesselmpc.validation import NonNegative, Positive, Strict
 
 
-class Envelope(BaseModel):
+class Envelope(Strict):
     """The manoeuvring envelope (soft rows with an exact L1 penalty).
 
     ``enabled = false`` gives the source's unconstrained setting (only the actuator
@@ -36,17 +34,15 @@ class Envelope(BaseModel):
     pivoting at rest. ``penalty`` weights the L1 slack of every row (normalised rows).
     """
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
     enabled: bool = True
-    min_surge_speed: _NonNegative = 1.0
+    min_surge_speed: NonNegative = 1.0
     max_surge_ratio: Annotated[float, Field(gt=1.0, le=5.0)] = 1.3
-    max_rate_of_turn_deg_s: _Positive = 2.0
-    max_surge_force_rate: _NonNegative = 12e3
-    max_yaw_moment_rate: _NonNegative = 30e3
+    max_rate_of_turn_deg_s: Positive = 2.0
+    max_surge_force_rate: NonNegative = 12e3
+    max_yaw_moment_rate: NonNegative = 30e3
     thruster_fraction: Annotated[float, Field(ge=0.0, le=1.0)] = 0.05
-    rudder_half_speed: _Positive = 1.5
-    penalty: _Positive = 5e6
+    rudder_half_speed: Positive = 1.5
+    penalty: Positive = 5e6
 
     @model_validator(mode="after")
     def _rates_together(self) -> Envelope:

@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, field_validator, model_validator
 
 from vesselmpc.charts.schema import ChartConfig
-from vesselmpc.colav.domains import Domain, DomainPair
+from vesselmpc.colav.domains import Domain, DomainPair, checked_axes
 from vesselmpc.control.ocp import Horizon
 from vesselmpc.models.library import vessel_names
 from vesselmpc.sensors.suite import Sensors
@@ -59,14 +59,15 @@ class EncounterMix(Strict):
     crossing_give_way: NonNegative = 1.0
     crossing_stand_on: NonNegative = 1.0
 
+    def weights(self) -> list[float]:
+        """The weights in the order of ``ENCOUNTER_TYPES``."""
+        return [float(getattr(self, name)) for name in ENCOUNTER_TYPES]
+
     @model_validator(mode="after")
     def _some(self) -> EncounterMix:
         if sum(self.weights()) <= 0.0:
             raise ValueError("at least one encounter weight must be positive")
         return self
-
-    def weights(self) -> list[float]:
-        return [float(getattr(self, name)) for name in ENCOUNTER_TYPES]
 
 
 class DomainSizes(Strict):
@@ -85,11 +86,7 @@ class DomainSizes(Strict):
     semi_minor: Positive = 13.5
     ellipse_safety_distance: NonNegative = 0.0
 
-    @model_validator(mode="after")
-    def _axes(self) -> DomainSizes:
-        if self.semi_minor > self.semi_major:
-            raise ValueError("semi_minor must not exceed semi_major")
-        return self
+    _axes = model_validator(mode="after")(checked_axes)
 
     def pair(self, domain: DomainType) -> DomainPair:
         """Own ship's and a target's domains (the same sizes) with D_s, for ``domain``."""

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from vesselmpc.conventions import FloatArray
-from vesselmpc.environment._common import times
+from vesselmpc.environment._checks import times
 from vesselmpc.environment.bias import (
     BiasModel,
     ConstantBias,

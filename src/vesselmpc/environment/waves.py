@@ -42,13 +42,8 @@ from numpy.typing import ArrayLike
 from scipy.linalg import cholesky, expm, solve_continuous_lyapunov
 
 from vesselmpc.conventions import FloatArray
-from vesselmpc.environment._common import (
-    GridProcess,
-    per_dof,
-    positive,
-    seed_value,
-    times,
-)
+from vesselmpc.environment._checks import per_dof, positive, seed_value, times
+from vesselmpc.environment._process import GridProcess
 from vesselmpc.environment.bias import BiasModel
 from vesselmpc.errors import ConfigError
 

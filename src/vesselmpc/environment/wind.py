@@ -27,14 +27,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from vesselmpc.conventions import FloatArray
-from vesselmpc.environment._common import (
-    finite,
-    non_negative,
-    positive,
-    seed_value,
-    times,
-    varying_part,
-)
+from vesselmpc.environment._checks import finite, non_negative, positive, seed_value, times
+from vesselmpc.environment._process import varying_part
 
 _SALT = 2
 

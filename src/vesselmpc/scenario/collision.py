@@ -13,6 +13,7 @@ from vesselmpc.control.ocp import CheckPoints, CollisionSettings, HardPenalty, T
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.settings import CostWeights
 from vesselmpc.planning.target_motion import TargetMotionSettings
+from vesselmpc.scenario.fields import TurnRateDegS
 from vesselmpc.validation import Finite, NonNegative, Positive, Strict
 
 _COLREGS = colregs.ColregsConfig()
@@ -20,6 +21,10 @@ SectorDeg = Annotated[float, Field(ge=0.0, lt=math.degrees(colregs.SECTOR_LIMIT)
                                    allow_inf_nan=False)]
 """An angle of the COLREGs classifier, deg (the runtime bound, in degrees)."""
 _COLLISION = CollisionSettings()
+AlterationDeg = Annotated[float, Field(ge=0.0, le=90.0)]
+"""A least course alteration of the planner, deg."""
+InterceptDeg = Annotated[float, Field(gt=0.0, le=90.0)]
+"""An intercept angle of the line-of-sight return to the route, deg."""
 
 
 class ColregsSection(Strict):
@@ -83,18 +88,18 @@ class PlannerConfig(Strict):
     action_range: Positive = 4500.0
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
-    min_give_way_offset_deg: Annotated[float, Field(ge=0.0, le=90.0)] = 30.0
-    min_head_on_offset_deg: Annotated[float, Field(ge=0.0, le=90.0)] = 20.0
+    min_give_way_offset_deg: AlterationDeg = 30.0
+    min_head_on_offset_deg: AlterationDeg = 20.0
     stand_on_action_tcpa: NonNegative = 240.0
     stand_on_action_range: NonNegative = 1100.0
     release_range: NonNegative = 500.0
-    turn_rate_deg_s: Annotated[float, Field(gt=0.0, le=10.0)] = 1.0
+    turn_rate_deg_s: TurnRateDegS = 1.0
     course_time_constant: Positive = 15.0
     speed_time_constant: Positive = 60.0
     acceleration: Positive = 0.05
     lookahead: Positive = 400.0
-    max_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 30.0
-    clear_intercept_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 45.0
+    max_intercept_deg: InterceptDeg = 30.0
+    clear_intercept_deg: InterceptDeg = 45.0
     hold_time: NonNegative = 120.0
     land_hysteresis: NonNegative = 15.0
     weights: CostWeights = CostWeights()

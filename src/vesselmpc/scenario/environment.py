@@ -54,18 +54,29 @@ BiasConfig = Annotated[
 
 
 class CurrentConfig(Strict):
-    """Ocean current: ``speed`` (m/s) flowing TOWARDS ``towards_deg`` (clockwise from north)."""
+    """Ocean current: ``speed`` (m/s) flowing TOWARDS ``towards_deg`` (clockwise from north).
+
+    Each may vary slowly around that mean (a seeded Gauss-Markov process, both of
+    correlation time ``time_constant``, s): ``speed_std`` (m/s) and
+    ``direction_std_deg`` are their stationary standard deviations (0: constant).
+    Builds :class:`~vesselmpc.environment.current.Current`.
+    """
 
     speed: NonNegative
-    towards_deg: Finite
     speed_std: NonNegative = 0.0
+    towards_deg: Finite
     direction_std_deg: NonNegative = 0.0
     time_constant: Positive = 600.0
     seed: int = 0
 
 
 class WindConfig(Strict):
-    """Wind: mean ``speed`` (m/s) blowing FROM ``from_deg`` (meteorological convention)."""
+    """Wind: mean ``speed`` (m/s) blowing FROM ``from_deg`` (meteorological convention).
+
+    Gusts are a seeded Gauss-Markov process on the speed, of stationary standard
+    deviation ``gust_std`` (m/s; 0: steady) and correlation time ``gust_time_constant``
+    (s). Builds :class:`~vesselmpc.environment.wind.Wind`.
+    """
 
     speed: NonNegative
     from_deg: Finite

@@ -20,3 +20,6 @@ Longitude = Annotated[float, Field(ge=-180.0, le=180.0)]
 LatLon = Annotated[list[Annotated[float, Field(ge=-180.0, le=180.0)]],
                    Field(min_length=2, max_length=2)]
 """A position [lat, lon], deg (WGS-84)."""
+
+TurnRateDegS = Annotated[float, Field(gt=0.0, le=10.0)]
+"""A rate of turn of a course, deg/s."""

@@ -85,14 +85,7 @@ class ShipDomain(Strict):
     semi_major: Positive | None = None
     semi_minor: Positive | None = None
 
-    @model_validator(mode="after")
-    def _axes(self) -> ShipDomain:
-        if (self.semi_major is None) != (self.semi_minor is None):
-            raise ValueError("give both semi_major and semi_minor (or neither)")
-        if self.semi_major is not None and self.semi_minor is not None \
-                and self.semi_minor > self.semi_major:
-            raise ValueError("semi_minor must not exceed semi_major")
-        return self
+    _axes = model_validator(mode="after")(domains.checked_axes)
 
     def build(self, shape: domains.DomainShape | str, where: str) -> domains.Domain:
         """The :class:`~vesselmpc.colav.domains.Domain` of ``shape`` (errors name ``where``)."""

@@ -10,7 +10,7 @@ from pydantic import Field, model_validator
 from vesselmpc.ais.inflation import AgeInflation
 from vesselmpc.ais.link import LinkConfig, Probability
 from vesselmpc.ais.tracker import TrackerConfig
-from vesselmpc.scenario.fields import Latitude, LatLon, Longitude, Vector2
+from vesselmpc.scenario.fields import Latitude, LatLon, Longitude, TurnRateDegS, Vector2
 from vesselmpc.scenario.ships import ShipDomain
 from vesselmpc.validation import Finite, NonNegative, Positive, Strict
 
@@ -28,7 +28,7 @@ class ManoeuvreConfig(Strict):
     t_s: NonNegative
     course_change_deg: Annotated[float, Field(ge=-180.0, le=180.0)] = 0.0
     speed_factor: Annotated[float, Field(ge=0.0, le=5.0)] = 1.0
-    rate_deg_s: Annotated[float, Field(gt=0.0, le=10.0)] = 1.0
+    rate_deg_s: TurnRateDegS = 1.0
     speed_change_time: Positive = 30.0
 
 

@@ -17,17 +17,17 @@ from typing import Annotated, Any
 
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.conventions import FloatArray, StateIndex, wrap_angle
 from vesselmpc.models.actuators import ActuatorDynamics, held_response
 from vesselmpc.models.parameters import DiagonalParameters
 from vesselmpc.observers.navigation import NavigationFilter
-from vesselmpc.validation import NonNegative, Positive
+from vesselmpc.validation import NonNegative, Positive, Strict
 
 
-class NavigationFilterConfig(BaseModel):
+class NavigationFilterConfig(Strict):
     """The navigation filter (used when any noise is configured).
 
     ``model_aided``: propagate with the accelerations the own ship's hull model gives
@@ -39,15 +39,13 @@ class NavigationFilterConfig(BaseModel):
     model's noise: larger follows faster and passes more noise.
     """
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
     model_aided: bool = True
     acceleration_density: Positive = 0.001
     bias_density: Positive = 0.0005
     yaw_acceleration_density_deg: Positive = 0.03
 
 
-class TargetErrors(BaseModel):
+class TargetErrors(Strict):
     """``[sensors.targets]``: errors of what the own ship is told about the targets.
 
     Each reported course and speed carries a constant ``*_bias`` plus a first-order
@@ -57,8 +55,6 @@ class TargetErrors(BaseModel):
     run with ``seed`` (and the target's order). The scenario's metrics use the true
     target motion.
     """
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
     position_std: NonNegative = 0.0
     course_std_deg: NonNegative = 0.0
@@ -109,7 +105,7 @@ class TargetReporter:
                        heading=heading)
 
 
-class Sensors(BaseModel):
+class Sensors(Strict):
     """The own ship's sensors: noise (1 sigma), sample interval, seed, force measurement.
 
     ``gnss_std`` is per horizontal axis (m); ``heading_std_deg`` and
@@ -119,14 +115,12 @@ class Sensors(BaseModel):
     model, if any).
     """
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-    force: bool = False
     gnss_std: NonNegative = 0.0
     heading_std_deg: NonNegative = 0.0
     yaw_rate_std_deg_s: NonNegative = 0.0
     interval: Positive = 1.0
     seed: int = 0
+    force: bool = False
     filter: NavigationFilterConfig = NavigationFilterConfig()
     targets: TargetErrors = TargetErrors()
 
