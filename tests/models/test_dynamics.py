@@ -7,10 +7,7 @@ import pytest
 from vesselmpc.errors import ConfigError, DimensionError
 from vesselmpc.models import (
     N_DISTURBANCES,
-    DiagonalParameters,
     DisturbanceIndex,
-    FullParameters,
-    Geometry,
     InputLimits,
     VesselModel,
     VesselSpec,
@@ -18,6 +15,7 @@ from vesselmpc.models import (
     vessel_names,
 )
 from vesselmpc.models.actuators import Actuator
+from vesselmpc.models.parameters import DiagonalParameters, FullParameters, Geometry
 
 LIMITS = InputLimits(-1e6, 1e6, -1e7, 1e7)
 

@@ -42,7 +42,13 @@ _AIS_TYPES = ("VDM", "VDO")
 
 @dataclass
 class AisCounts:
-    """How the lines of a source were used (see the module docstring)."""
+    """How the lines of a source were used.
+
+    ``lines``: the non-blank lines read, each in a ``decoded`` message (which counts
+    messages: a two-sentence type 5 is one) or counted as ``bad_checksum``,
+    ``malformed`` or ``non_ais`` (the module docstring); ``tracks``: the ships tracked
+    from them (filled in by the feed that tracks them, 0 here).
+    """
 
     lines: int = 0
     decoded: int = 0

@@ -157,7 +157,12 @@ class LinkConfig:
 
 @dataclass
 class LinkStats:
-    """What went over the link: messages made, sentences sent, lost, delivered."""
+    """What went over the link, counted from the start of the run.
+
+    ``messages``: AIS messages made (position reports and static data); ``sentences``:
+    the NMEA sentences they took (a static message takes two); ``dropped``: sentences
+    lost (``dropout``); ``delivered``: sentences that reached the receiver.
+    """
 
     messages: int = 0
     sentences: int = 0

@@ -116,11 +116,17 @@ class TrackerStats:
     """What the tracker did with the position reports it was given."""
 
     accepted: int = 0
+    """Reports that started a track or moved one on."""
     rejected: int = 0
+    """Reports implausible against their track (speed, jump, gate), or too fast to start one."""
     out_of_order: int = 0
+    """Reports older than their track's last fix."""
     no_position: int = 0
+    """Reports without a position (lat/lon not available)."""
     dropped_stale: int = 0
+    """Tracks forgotten after ``stale_after`` s without a report."""
     reacquired: int = 0
+    """Tracks restarted at ``reacquire`` consistent rejected reports."""
 
 
 @dataclass

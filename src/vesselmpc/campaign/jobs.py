@@ -31,7 +31,13 @@ from vesselmpc.solver_output import SolverOutput, append_log, capture_solver_out
 
 @dataclass(frozen=True)
 class RunJob:
-    """Everything a worker needs for one run (plain data, picklable)."""
+    """Everything a worker needs for one run (plain data, picklable).
+
+    ``scenario`` is the scenario mapping (the worker validates it again), ``meta`` the
+    generator's draws and labels (:meth:`GeneratedScenario.metadata
+    <vesselmpc.encounters.generator.GeneratedScenario.metadata>`), ``scoring`` the
+    ``[scoring]`` settings of the COLREGs scoring.
+    """
 
     run_id: str
     index: int

@@ -37,10 +37,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.colav.domains import Domain, DomainPair
-from vesselmpc.conventions import FloatArray
+from vesselmpc.conventions import BoolArray, FloatArray, IntArray
 from vesselmpc.json_output import finite
 
 ARRAY_FIELDS = (
@@ -91,15 +90,15 @@ class SimulationRecord:
     b_true: FloatArray
     solve_time: FloatArray
     step_time: FloatArray
-    status: NDArray[np.int64]
-    iterations: NDArray[np.int64]
-    fallback: NDArray[np.bool_]
+    status: IntArray
+    iterations: IntArray
+    fallback: BoolArray
     bound_violation: FloatArray
     constraint_slack: FloatArray
     predicted_x: FloatArray
     predicted_u: FloatArray
-    situation: NDArray[np.int64]
-    side_active: NDArray[np.bool_]
+    situation: IntArray
+    side_active: BoolArray
     fine_t: FloatArray
     fine_x: FloatArray
     fine_tau: FloatArray
@@ -117,16 +116,16 @@ class SimulationRecord:
     planner: dict[str, Any] = field(default_factory=dict)
     chart: dict[str, Any] = field(default_factory=dict)  # obstacle-slot counters (charts)
     track_age: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
-    track_reports: NDArray[np.int64] = field(
+    track_reports: IntArray = field(
         default_factory=lambda: np.zeros((0, 0), dtype=np.int64))
     ais: dict[str, int] | None = None
     """The AIS link's counts (:meth:`vesselmpc.ais.link.AisLink.summary`), None without."""
-    rescued: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
-    last_resort: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
-    boxed_in: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    rescued: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    last_resort: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    boxed_in: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     envelope_violation: FloatArray = field(default_factory=lambda: np.zeros(0))
-    qp_failures: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
-    rescue_timeout: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    qp_failures: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    rescue_timeout: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
 
     def __post_init__(self) -> None:
         k = len(self.t)
