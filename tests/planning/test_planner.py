@@ -14,7 +14,8 @@ from vesselmpc.charts import Chart, Obstacle, ObstacleField, ObstacleKind
 from vesselmpc.colav.colregs import Situation
 from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
-from vesselmpc.planning.prediction import OwnStart, simulate
+from vesselmpc.planning.predicted_paths import OwnStart
+from vesselmpc.planning.prediction import simulate
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
@@ -390,8 +391,8 @@ def test_a_give_way_target_engaged_during_a_port_alteration_is_decided_again() -
     ship pass either side) is not held when a crossing give-way target becomes a risk:
     the decision is made again, to starboard (rule 15)."""
     p = planner(2, group_tcpa=580.0)
-    p._current = int(np.flatnonzero((p.offsets == -math.radians(30.0))
-                                    & (p.factors == 1.0))[0])
+    p._current = int(np.flatnonzero((p.behaviours.offsets == -math.radians(30.0))
+                                    & (p.behaviours.factors == 1.0))[0])
     p._since = 0.0
     p._labels[0].situation = Situation.OVERTAKING
     p._labels[0].history = [(0.0, "overtaking")]

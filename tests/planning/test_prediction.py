@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 
-from vesselmpc.planning.prediction import OwnStart, simulate
+from vesselmpc.planning.predicted_paths import OwnStart
+from vesselmpc.planning.prediction import simulate
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 

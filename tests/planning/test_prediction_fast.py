@@ -19,9 +19,11 @@ import numpy as np
 import pytest
 from prediction_reference import simulate as reference
 
+from vesselmpc.planning import geometry_memo
 from vesselmpc.planning import planner as planner_module
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
-from vesselmpc.planning.prediction import OwnStart, Prediction, simulate
+from vesselmpc.planning.predicted_paths import OwnStart, Prediction
+from vesselmpc.planning.prediction import simulate
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 
@@ -189,7 +191,7 @@ def test_the_planner_decides_as_with_the_reference_prediction(
         self.last = np.arange(pred.position.shape[0])  # every path its own
         return self._compute(pred)
 
-    monkeypatch.setattr(planner_module._GeometryMemo, "__call__", every_row)
+    monkeypatch.setattr(geometry_memo.GeometryMemo, "__call__", every_row)
     slow = _plan_run(60, ellipse)
     assert any(d[4] for d in fast)  # some targets were engaged
     assert fast == slow

@@ -12,7 +12,7 @@ from vesselmpc.planning import cost as costs
 from vesselmpc.planning.contact import DomainSet
 from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
-from vesselmpc.planning.prediction import Prediction
+from vesselmpc.planning.predicted_paths import Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.planning.target_motion import (

@@ -19,7 +19,7 @@ from shapely.geometry import LineString, Point
 
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.colav.colregs import Situation
-from vesselmpc.planning.prediction import Prediction
+from vesselmpc.planning.predicted_paths import Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 

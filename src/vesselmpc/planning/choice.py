@@ -1,0 +1,138 @@
+"""The planner's choice among the scored behaviours while targets are engaged: the
+cheapest behaviour by risk, the COLREGs rules, deviation and transition, within the
+readily apparent alteration (rules 8(b), 14-16), the chart's constraints and the
+hold of a manoeuvre until the targets are past and clear (rule 8(d))."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from vesselmpc.colav.colregs import Situation
+from vesselmpc.conventions import wrap_angle
+from vesselmpc.planning import cost as costs
+from vesselmpc.planning.behaviours import Behaviours
+from vesselmpc.planning.geometry_memo import take_rows
+from vesselmpc.planning.labels import Label
+from vesselmpc.planning.predicted_paths import OwnStart, Prediction
+from vesselmpc.planning.route import Route
+from vesselmpc.planning.settings import PlannerSettings
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+
+def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
+           rows: FloatArray, start: OwnStart, land: FloatArray, paths: IntArray, *,
+           behaviours: Behaviours, labels: list[Label], ids: Sequence[str], current: int,
+           since: float, fresh_give_way: bool, near_land: bool, route: Route,
+           settings: PlannerSettings) -> tuple[int, str, float]:
+    """The behaviour to take, why and its cost (``paths`` ``(B,)``: the same number
+    for behaviours of the same path,
+    :class:`~vesselmpc.planning.geometry_memo.GeometryMemo`).
+
+    ``current``: the behaviour held now, taken at ``since`` s; ``fresh_give_way``: a
+    give-way or head-on target engaged this step; ``near_land``: the plan has a chart.
+    """
+    s = settings
+    b = behaviours
+    situations = [lab.situation for lab in labels]
+    port_side = []
+    for k in range(len(ids)):
+        rel = rows[k, 0:2] - np.array([start.north, start.east])
+        port_side.append(wrap_angle(math.atan2(rel[1], rel[0]) - start.course) < 0.0)
+    trusted = np.array([lab.situation.stand_on and not lab.stand_on_free
+                        for lab in labels], dtype=bool)
+    # the risk of each distinct path once (the nominal behaviour's on its own:
+    # it trusts the stand-on targets)
+    _, first, inverse = np.unique(2 * paths + b.nominal, return_index=True,
+                                  return_inverse=True)
+    risk = costs.risk(take_rows(geo, first), pred.t, s, trusted,
+                      b.nominal[first])[inverse] + land
+    rules = costs.colregs_penalty(geo, situations, [lab.stand_on_free for lab in labels],
+                                  port_side, b.offsets, b.nominal, s)
+    dev = costs.deviation(b.offsets, b.factors, b.nominal, s) + costs.detour(pred, s, route)
+    trans = costs.transition(b.offsets, b.factors, current, b.nominal, s)
+    total = risk + rules + dev + trans
+    magnitude = np.abs(b.offsets)
+    give_way = any(situations[k] in (Situation.CROSSING_GIVE_WAY, Situation.OVERTAKING)
+                   and not labels[k].repeat for k in engaged)
+    head_on = any(situations[k] is Situation.HEAD_ON for k in engaged)
+    minimum = max(s.min_give_way_offset if give_way else 0.0,
+                  s.min_head_on_offset if head_on else 0.0)
+    # a give-way or head-on target engaged now while own ship holds a port
+    # alteration (made for another target, rule 13 lets an overtaking ship pass
+    # either side): the decision is made again, to starboard (rules 14, 15)
+    wrong_side = fresh_give_way and b.offsets[current] < 0.0
+    fresh = fresh_give_way and (abs(b.offsets[current]) < minimum - 1e-9 or wrong_side)
+    if current == b.nominal_index or fresh:
+        # the first alteration is readily apparent, also for a give-way or head-on
+        # target engaged while own ship makes a smaller alteration for another
+        # (a stand-on ship's action under rule 17(a)(ii))
+        small = (magnitude < minimum - 1e-9) & ~b.nominal
+        starboard = (b.offsets > 0.0) & (magnitude >= minimum - 1e-9)
+        if minimum > 0.0 and np.any(starboard) and np.all(land[starboard] > 0.0):
+            # the chart blocks every readily apparent starboard alteration: a
+            # substantial speed reduction on the course is readily apparent too
+            # (rules 8(b), 8(e)), where a turn to port would cross the target's
+            # intentions (rules 15, 17(c))
+            small &= ~((b.offsets == 0.0) & (b.factors <= 0.5) & (land == 0.0))
+        total = np.where(small, np.inf, total)
+    if near_land and (give_way or head_on):
+        # near land, with a head-on or give-way target engaged, a turn to port
+        # crosses the target's intentions and, in a fairway, leaves the starboard
+        # side (rules 9, 14, 15): a starboard alteration or a speed reduction is
+        # the action, a port turn only when every other behaviour is predicted to
+        # collide or runs aground
+        port = b.offsets < 0.0
+        if np.any(~port & np.isfinite(total) & (risk < s.weights.collision)):
+            total = np.where(port, np.inf, total)
+    if current != b.nominal_index and pred.clear_step[current] > 0 \
+            and risk[current] < s.weights.clearance:
+        # hold the manoeuvre until the engaged targets are past and clear (the
+        # prediction's return rule), unless the route passes them with twice the
+        # margin and breaks no rule: resuming earlier would turn back into the
+        # encounter
+        n = b.nominal_index
+        wide = all(geo.min_distance[n, k] >= float(geo.contact[n, k, geo.cpa_index[n, k]])
+                   + 2.0 * s.pass_margin for k in engaged)
+        if not (wide and rules[n] == 0.0):
+            total[n] = np.inf
+        if near_land and b.factors[current] < 1.0 and np.isfinite(total[current]):
+            # near land a speed reduction (the action when the chart blocks the
+            # turn) is held the same way: no faster behaviour until the targets
+            # are past and clear, unless it passes them with twice the margin
+            # (rule 8(d)); not once the reduction itself is no longer admissible
+            # (a port turn with a stop, ruled out now that a starboard or steady
+            # behaviour keeps clear: holding its speed left only the stops, with
+            # a predicted collision, chart_narrow_channel at 5 s)
+            contact = np.take_along_axis(geo.contact, geo.cpa_index[..., None],
+                                         axis=2)[..., 0]
+            clear = np.all(geo.min_distance[:, engaged] >= contact[:, engaged]
+                           + 2.0 * s.pass_margin, axis=1)
+            faster = b.factors > b.factors[current]
+            total = np.where(faster & ~clear, np.inf, total)
+    best = int(np.argmin(total))
+    held = (current != b.nominal_index and t - since < s.hold_time
+            and not wrong_side and np.isfinite(total[current])
+            and risk[current] < s.weights.collision)
+    if held:
+        best = current
+    names = ", ".join(f"{ids[k]} {situations[k].value}" for k in engaged)
+    nominal_pass = float(np.min(geo.min_distance[b.nominal_index, engaged]))
+    chosen_pass = float(np.min(geo.min_distance[best, engaged]))
+    if best == b.nominal_index:
+        what = "keep course and speed" if any(situations[k].stand_on for k in engaged) \
+            else "follow the route"
+    else:
+        side = "starboard" if b.offsets[best] > 0 else "port"
+        what = (f"alter {abs(math.degrees(b.offsets[best])):.0f} deg to {side}"
+                if b.offsets[best] != 0 else "steady on the route's course")
+        if b.factors[best] < 1.0:
+            what += f", speed x{b.factors[best]:.2f}"
+    reason = (f"{names}: {what} (planned pass {chosen_pass:.0f} m; on the route "
+              f"{nominal_pass:.0f} m){' [held]' if held else ''}")
+    return best, reason, float(total[best])

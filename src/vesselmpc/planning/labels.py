@@ -1,0 +1,214 @@
+"""The planner's situation labels: a target is engaged (labelled with its COLREGs
+situation) when it becomes a risk of collision within the action window, keeps the
+label while it is one, and is released once past and clear (rules 8, 13-17; see
+docs/planning.md). Ranges m, times s, angles rad."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from vesselmpc.colav.colregs import ColregsConfig, Situation, classify_geometry
+from vesselmpc.colav.cpa import closest_approach
+from vesselmpc.conventions import wrap_angle
+from vesselmpc.planning import cost as costs
+from vesselmpc.planning.predicted_paths import OwnStart
+from vesselmpc.planning.settings import PlannerSettings
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+# rad: own course within this of the route's course is on it (for the labels' reference)
+_ON_COURSE = math.radians(5.0)
+
+
+@dataclass
+class Label:
+    """One target's label: its situation and what the rules bind with it."""
+
+    situation: Situation = Situation.SAFE
+    stand_on_free: bool = False
+    floor: float = math.nan  # rule 17(c): own heading when labelled stand-on, rad
+    # rule 13(d): re-engaged after an overtaking label, which it keeps; own ship has
+    # already made its readily apparent alteration for it
+    repeat: bool = False
+    history: list[tuple[float, str]] = field(default_factory=list)
+
+
+def engaged_targets(labels: list[Label]) -> list[int]:
+    """The indices of the targets labelled other than safe, ascending."""
+    return [i for i, lab in enumerate(labels) if lab.situation is not Situation.SAFE]
+
+
+def at_risk(settings: PlannerSettings, k: int, rows: FloatArray, here: FloatArray,
+            own_v: FloatArray, nominal: costs.Geometry, t_rel: FloatArray,
+            tcpa_limit: float, range_limit: float | None = None) -> bool:
+    """Target ``k`` is a risk of collision to act on: its pass on the nominal
+    behaviour comes inside the preferred distance within ``tcpa_limit`` s, it is
+    within ``range_limit`` m (default: the action range) and the range is
+    closing."""
+    s = settings
+    limit = s.action_range if range_limit is None else range_limit
+    rel = rows[k, 0:2] - here
+    i_cpa = int(nominal.cpa_index[0, k])
+    contact = float(nominal.contact[0, k, i_cpa])
+    return bool(float(nominal.min_distance[0, k]) < contact + s.pass_margin
+                and t_rel[i_cpa] <= tcpa_limit and float(np.hypot(*rel)) <= limit
+                and float(rel @ (rows[k, 2:4] - own_v)) <= 0.0)
+
+
+def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: OwnStart,
+                  rows: FloatArray, nominal: costs.Geometry, t_rel: FloatArray,
+                  route_course: float, resumed: costs.Geometry, *,
+                  settings: PlannerSettings, colregs: ColregsConfig, holding: bool,
+                  released: BoolArray,
+                  without_floor: Callable[[int], costs.Geometry | None]) -> tuple[bool, bool]:
+    """Engage, hold and release the situation labels; whether the set changed and
+    whether a give-way or head-on target was engaged afresh.
+
+    ``holding``: own ship holds a manoeuvre (a behaviour other than the nominal one);
+    ``released``: the targets engaged before past and clear
+    (:meth:`~vesselmpc.planning.stand_on_floors.StandOnFloors.released`);
+    ``without_floor(k)``: the geometry of the nominal behaviour with the rule-17(c)
+    floors of the targets engaged before other than ``k`` (None when none binds).
+
+    A target engaged while own ship is manoeuvring for another, or turning back
+    to the route after it, is classified
+    against the route's course (``route_course``, rad), not the manoeuvre's: the
+    situation is that of the ships on their courses (a head-on target seen 30
+    degrees to port during a starboard alteration is still head-on, not a crossing
+    from port whose rule 17 would forbid the return to the route).
+    """
+    s = settings
+    # manoeuvring, or turning back to the route after a manoeuvre (the nominal
+    # behaviour on a line of sight that still differs from the route's course)
+    manoeuvring = holding or abs(wrap_angle(start.course - route_course)) > _ON_COURSE
+    ref_course = route_course if manoeuvring else start.course
+    ref_heading = route_course if manoeuvring else float(own_state[2])
+    changed = False
+    fresh_give_way = False
+    own_v = start.speed * np.array([math.cos(start.course), math.sin(start.course)])
+    engaged_before = engaged_targets(labels)
+    heading = float(own_state[2])
+    here = np.array([start.north, start.east])
+    # one decision for every target in the conflict (rule 8, issue 10): while a
+    # target is engaged, or becomes engaged now, the others whose pass comes
+    # inside the preferred distance within group_tcpa are engaged with it, so
+    # the manoeuvre made now is chosen for them too
+    # inside the action window (TCPA and range) a target is engaged alone; a
+    # grouped one needs only its pass within group_tcpa, at any range: a head-on
+    # ship closing at twice own speed is 6-7 km away 10 minutes before its pass,
+    # and a decision made now without it (the route's way back, the side chosen)
+    # runs into it (random_200 runs 6 and 99: a first alteration to port for the
+    # target engaged, the head-on ship 4.8-6.6 km ahead left out)
+    grouped = bool(engaged_before) or any(
+        at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa)
+        for k, lab in enumerate(labels) if lab.situation is Situation.SAFE)
+    for k, lab in enumerate(labels):
+        rel = rows[k, 0:2] - here
+        rng = float(np.hypot(*rel))
+        rel_v = rows[k, 2:4] - own_v
+        opening = float(rel @ rel_v) > 0.0
+        bearing = wrap_angle(math.atan2(rel[1], rel[0]) - heading)
+        i_cpa = int(nominal.cpa_index[0, k])
+        contact = float(nominal.contact[0, k, i_cpa])
+        risk = at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa) or (
+            grouped and at_risk(s, k, rows, here, own_v, nominal, t_rel,
+                                max(s.action_tcpa, s.group_tcpa), math.inf))
+        if lab.situation is Situation.SAFE:
+            if risk:
+                alpha = wrap_angle(math.atan2(rel[1], rel[0]) + math.pi - float(rows[k, 4]))
+                course_t = math.atan2(rows[k, 3], rows[k, 2]) if np.hypot(
+                    *rows[k, 2:4]) > 1e-6 else float(rows[k, 4])
+                ref_bearing = wrap_angle(math.atan2(rel[1], rel[0]) - ref_heading)
+                situation = classify_geometry(ref_bearing, alpha,
+                                              wrap_angle(course_t - ref_course), colregs)
+                previous = _last_label(lab.history)
+                # rule 13(d): a subsequent alteration of the bearing does not make
+                # the overtaking vessel a crossing vessel until she is finally past
+                # and clear; a risk again (own ship returning to the route across
+                # the bow of the vessel she has just overtaken) means she is not
+                lab.repeat = previous in (Situation.OVERTAKING, Situation.OVERTAKEN)
+                lab.situation = previous if lab.repeat and previous is not None \
+                    else situation
+                lab.stand_on_free = False
+                # rule 17(c) binds "in a crossing situation" only: a ship being
+                # overtaken may turn to port out of the overtaker's way (rule 17(a)(ii))
+                lab.floor = heading if lab.situation is Situation.CROSSING_STAND_ON \
+                    else math.nan
+                fresh_give_way |= lab.situation.give_way and not lab.repeat
+                lab.history.append((t, lab.situation.value))
+                changed = True
+            elif not lab.history:
+                lab.history.append((t, Situation.SAFE.value))
+            continue
+        if lab.situation.stand_on and not lab.stand_on_free:
+            soon = t_rel[i_cpa] <= s.stand_on_action_tcpa and (
+                rng <= s.stand_on_action_range
+                or t_rel[i_cpa] <= 0.5 * s.stand_on_action_tcpa)
+            lab.stand_on_free = (float(nominal.min_distance[0, k]) < contact + s.pass_margin
+                                 and soon)
+        behind = abs(bearing) >= 0.5 * math.pi or rng >= 3.0 * s.release_range
+        # hysteresis: not while resuming the route (predicted without the
+        # 17(c) floors) would bring it inside the preferred distance again
+        # (the label would flicker, and every new stand-on label would move
+        # the rule-17(c) floor)
+        i_again = int(resumed.cpa_index[0, k])
+        again = (float(resumed.min_distance[0, k])
+                 < float(resumed.contact[0, k, i_again]) + s.pass_margin and i_again > 0)
+        std = opening and rng >= s.release_range and behind
+        floor_off = (lab.situation.stand_on and k in engaged_before
+                     and bool(released[engaged_before.index(k)]))
+        if (std or floor_off) and not again:
+            # ... nor while the path own ship will take once the label is gone, the
+            # nominal behaviour with the other targets' rule-17(c) floors, would:
+            # that is the test that engages a target (random_200 run 155: a
+            # stand-on label released on the route resumed without floors, engaged
+            # again on the nominal path one step later, six times over, each time
+            # with a new floor)
+            others = without_floor(k)
+            if others is not None:
+                i_o = int(others.cpa_index[0, k])
+                again = (float(others.min_distance[0, k])
+                         < float(others.contact[0, k, i_o]) + s.pass_margin and i_o > 0)
+        # a stand-on target that passes wide whether own ship holds its present
+        # course or resumes the route now (predicted without the floor) brings no
+        # risk of collision: rule 17 (and its 17(c) floor) no longer applies
+        wide = contact + 2.0 * s.pass_margin
+        clear_anyway = (lab.situation.stand_on and not lab.stand_on_free
+                        and rng >= s.release_range
+                        and float(resumed.min_distance[0, k]) >= wide
+                        and _wide_pass(rel, rows[k, 2:4], own_v, s.horizon, wide))
+        # a stand-on target whose rule-17(c) floor has lifted (past and clear: far,
+        # the range opening on own course and with the route resumed) and which
+        # resuming the route would not bring inside the preferred distance: its
+        # label ends with the floor (a faster ship that has overtaken is past and
+        # clear ahead long before the 1500 m of a target not abaft the beam)
+        floor_clear = floor_off and not again
+        if (std and not again) or clear_anyway or floor_clear:
+            lab.situation = Situation.SAFE
+            lab.stand_on_free = False
+            lab.floor = math.nan
+            lab.history.append((t, Situation.SAFE.value))
+            changed = True
+    return changed, fresh_give_way
+
+
+def _last_label(history: list[tuple[float, str]]) -> Situation | None:
+    """The last label other than safe in a label history (None: never engaged)."""
+    for _, value in reversed(history):
+        if value != Situation.SAFE.value:
+            return Situation(value)
+    return None
+
+
+def _wide_pass(rel: FloatArray, target_v: FloatArray, own_v: FloatArray, horizon: float,
+               distance: float) -> bool:
+    """True when the constant-velocity pass of a target (relative position ``rel`` m,
+    velocity ``target_v`` m/s) with own velocity ``own_v`` within ``horizon`` s is at
+    least ``distance`` m."""
+    t = min(max(float(closest_approach((0.0, 0.0), own_v, rel, target_v).tcpa), 0.0), horizon)
+    return float(np.hypot(*(rel + (target_v - own_v) * t))) >= distance
