@@ -9,9 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from vesselmpc.conventions import FloatArray
 from vesselmpc.planning.settings import PlannerSettings
 
-FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
 

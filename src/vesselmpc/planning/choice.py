@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from vesselmpc.colav.colregs import Situation
-from vesselmpc.conventions import wrap_angle
+from vesselmpc.conventions import FloatArray, wrap_angle
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
 from vesselmpc.planning.geometry_memo import take_rows
@@ -21,7 +21,6 @@ from vesselmpc.planning.predicted_paths import OwnStart, Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 
-FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
 

@@ -10,7 +10,8 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
+from vesselmpc.conventions import FloatArray
+
 BoolArray = NDArray[np.bool_]
 
 

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.colav.colregs import ColregsConfig
+from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
@@ -41,7 +42,6 @@ from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.planning.stand_on_floors import StandOnFloors
 from vesselmpc.planning.target_motion import TargetMotion, TargetScenarios
 
-FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.intp]
 

@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
+from vesselmpc.conventions import FloatArray
+
 IntArray = NDArray[np.int64]
 
 

@@ -27,6 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from vesselmpc.conventions import FloatArray
 from vesselmpc.planning.floors import apply_floors
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction, ReturnMemo
 from vesselmpc.planning.route import Route
@@ -34,7 +35,6 @@ from vesselmpc.planning.route_return import step_returns
 from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.planning.stepwise_prediction import simulate_stepwise
 
-FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int64]
 

@@ -9,12 +9,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from vesselmpc.conventions import FloatArray
 from vesselmpc.planning.floors import floor_raiser
 from vesselmpc.planning.predicted_paths import ReturnMemo
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 
-FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int64]
 

@@ -12,11 +12,7 @@ from dataclasses import dataclass, field
 
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning.target_motion import TargetMotionSettings
-from vesselmpc.validation import NonNegative, Section
-
-
-def _default_offsets() -> tuple[float, ...]:
-    return tuple(math.radians(d) for d in range(-90, 91, 15))
+from vesselmpc.validation import NonNegative, Positive, Section
 
 
 @dataclass(frozen=True)
@@ -69,8 +65,13 @@ class CostWeights(Section, path="collision.planner.weights"):
     course_change: NonNegative = 2.0
 
 
+def _default_offsets() -> tuple[float, ...]:
+    """The default course offsets of the behaviour set: -90..90 degrees by 15, rad."""
+    return tuple(math.radians(d) for d in range(-90, 91, 15))
+
+
 @dataclass(frozen=True)
-class PlannerSettings:
+class PlannerSettings(Section, path="collision.planner"):
     """What the planner simulates and how it judges (s, m, rad, m/s).
 
     Attributes:
@@ -118,49 +119,38 @@ class PlannerSettings:
         weights: the cost weights.
         target_motion: the targets' turn estimate, its bounded prediction and the
             straight-on hypothesis of a turning target.
+
+    The bounds of the numbers (finite, > 0 or >= 0) are their annotations, applied by
+    :class:`~vesselmpc.validation.Section` as for the weights.
     """
 
-    horizon: float = 900.0
-    time_step: float = 10.0
+    horizon: Positive = 900.0
+    time_step: Positive = 10.0
     course_offsets: tuple[float, ...] = field(default_factory=_default_offsets)
     speed_factors: tuple[float, ...] = (1.0, 0.5, 0.0)
-    action_tcpa: float = 580.0
-    action_range: float = 4500.0
-    group_tcpa: float = 720.0
-    pass_margin: float = 150.0
-    min_give_way_offset: float = math.radians(30.0)
-    min_head_on_offset: float = math.radians(20.0)
-    stand_on_action_tcpa: float = 240.0
-    stand_on_action_range: float = 1100.0
-    release_range: float = 500.0
-    turn_rate: float = math.radians(1.0)
-    course_time_constant: float = 15.0
-    speed_time_constant: float = 60.0
-    acceleration: float = 0.05
-    lookahead: float = 400.0
-    max_intercept: float = math.radians(30.0)
-    clear_intercept: float = math.radians(45.0)
-    hold_time: float = 120.0
-    land_hysteresis: float = 15.0
+    action_tcpa: Positive = 580.0
+    action_range: Positive = 4500.0
+    group_tcpa: Positive = 720.0
+    pass_margin: NonNegative = 150.0
+    min_give_way_offset: NonNegative = math.radians(30.0)
+    min_head_on_offset: NonNegative = math.radians(20.0)
+    stand_on_action_tcpa: NonNegative = 240.0
+    stand_on_action_range: NonNegative = 1100.0
+    release_range: NonNegative = 500.0
+    turn_rate: Positive = math.radians(1.0)
+    course_time_constant: Positive = 15.0
+    speed_time_constant: Positive = 60.0
+    acceleration: Positive = 0.05
+    lookahead: Positive = 400.0
+    max_intercept: Positive = math.radians(30.0)
+    clear_intercept: Positive = math.radians(45.0)
+    hold_time: NonNegative = 120.0
+    land_hysteresis: NonNegative = 15.0
     weights: CostWeights = CostWeights()
     target_motion: TargetMotionSettings = field(default_factory=TargetMotionSettings)
 
     def __post_init__(self) -> None:
-        positive = ("horizon", "time_step", "action_tcpa", "action_range", "group_tcpa",
-                    "turn_rate",
-                    "course_time_constant", "speed_time_constant", "acceleration",
-                    "lookahead", "max_intercept", "clear_intercept")
-        for name in positive:
-            value = getattr(self, name)
-            if not math.isfinite(value) or value <= 0.0:
-                raise ConfigError(f"collision.planner.{name}", f"must be positive, got {value!r}")
-        for name in ("pass_margin", "min_give_way_offset", "min_head_on_offset",
-                     "stand_on_action_tcpa", "stand_on_action_range", "release_range",
-                     "hold_time", "land_hysteresis"):
-            value = getattr(self, name)
-            if not math.isfinite(value) or value < 0.0:
-                raise ConfigError(f"collision.planner.{name}",
-                                  f"must be non-negative, got {value!r}")
+        super().__post_init__()  # the bounds of the annotations (Positive, NonNegative)
         if self.time_step > self.horizon:
             raise ConfigError("collision.planner.time_step", "must not exceed the horizon")
         if 0.0 not in self.course_offsets:

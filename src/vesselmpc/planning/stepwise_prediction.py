@@ -7,14 +7,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from vesselmpc.conventions import FloatArray
 from vesselmpc.planning.floors import apply_floors, floor_released
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 
-FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
 
 
 def simulate_stepwise(route: Route, settings: PlannerSettings, start: OwnStart,
