@@ -1,7 +1,8 @@
-"""The planner's choice among the scored behaviours while targets are engaged: the
-cheapest behaviour by risk, the COLREGs rules, deviation and transition, within the
-readily apparent alteration (rules 8(b), 14-16), the chart's constraints and the
-hold of a manoeuvre until the targets are past and clear (rule 8(d))."""
+"""The planner's choice among the scored behaviours. While targets are engaged
+(:func:`choose`): the cheapest behaviour by risk, the COLREGs rules, deviation and
+transition, within the readily apparent alteration (rules 8(b), 14-16), the chart's
+constraints and the hold of a manoeuvre until the targets are past and clear (rule
+8(d)); with none (:func:`choose_idle`): the route, unless its way back runs aground."""
 
 from __future__ import annotations
 
@@ -135,3 +136,32 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     reason = (f"{names}: {what} (planned pass {chosen_pass:.0f} m; on the route "
               f"{nominal_pass:.0f} m){' [held]' if held else ''}")
     return best, reason, float(total[best])
+
+
+def choose_idle(land: FloatArray, *, behaviours: Behaviours, current: int,
+                settings: PlannerSettings) -> tuple[int, str, float]:
+    """With no target engaged: the behaviour to take, why and its cost. The route (the
+    nominal behaviour), resumed after a manoeuvre (``current``: the behaviour held
+    now), unless its way back runs onto the chart's hazards (``land`` ``(B,)``, the
+    chart's penalties): then the cheapest behaviour that keeps off them."""
+    s = settings
+    b = behaviours
+    choice, reason, total = b.nominal_index, _idle_reason(current, b, s), 0.0
+    if land[b.nominal_index] > 0.0 and np.any(land == 0.0):
+        # the way back to the route runs onto the chart's hazards: the
+        # cheapest behaviour that keeps off them until the route is clear
+        total_b = land + costs.deviation(b.offsets, b.factors, b.nominal, s)
+        choice = int(np.argmin(total_b))
+        total = float(total_b[choice])
+        reason = (f"keep off the land: course offset "
+                  f"{math.degrees(b.offsets[choice]):+.0f} deg, speed "
+                  f"x{b.factors[choice]:.2f} (the route's way back is blocked)")
+    return choice, reason, total
+
+
+def _idle_reason(current: int, behaviours: Behaviours, settings: PlannerSettings) -> str:
+    s = settings
+    if current != behaviours.nominal_index:
+        return "past and clear: resume the route (rule 8(d))"
+    return (f"follow the route: no target inside the preferred passing distance within "
+            f"{s.action_tcpa:.0f} s and {s.action_range:.0f} m")

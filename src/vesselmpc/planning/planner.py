@@ -29,7 +29,7 @@ from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
-from vesselmpc.planning.choice import choose
+from vesselmpc.planning.choice import choose, choose_idle
 from vesselmpc.planning.contact import DomainSet
 from vesselmpc.planning.decision import Decision, PlannedTrajectory
 from vesselmpc.planning.geometry_memo import GeometryMemo
@@ -202,23 +202,15 @@ class ScenarioPlanner:
         land = self._land(pred, start, hold, scen, rows, release)
         b = self.behaviours
         if not engaged:
-            choice, reason, total = b.nominal_index, self._idle_reason(), 0.0
-            if land[b.nominal_index] > 0.0 and np.any(land == 0.0):
-                # the way back to the route runs onto the chart's hazards: the
-                # cheapest behaviour that keeps off them until the route is clear
-                total_b = land + costs.deviation(b.offsets, b.factors, b.nominal, s)
-                choice = int(np.argmin(total_b))
-                total = float(total_b[choice])
-                reason = (f"keep off the land: course offset "
-                          f"{math.degrees(b.offsets[choice]):+.0f} deg, speed "
-                          f"x{b.factors[choice]:.2f} (the route's way back is blocked)")
+            choice, reason, total = choose_idle(land, behaviours=b, current=self._current,
+                                                settings=self.settings)
         else:
             choice, reason, total = choose(
                 t, geo, pred, engaged, rows, start, land, geometry.last, behaviours=b,
                 labels=self._labels, ids=[tg.id for tg in self.targets],
                 current=self._current, since=self._since,
                 fresh_give_way=self._fresh_give_way, near_land=self.hazards is not None,
-                route=self.route, settings=s)
+                route=self.route, settings=self.settings)
         if choice != self._current:
             self._since = t
         self._current = choice
@@ -376,13 +368,6 @@ class ScenarioPlanner:
                         rows[scen.owner[hyp], 2:4], release[scen.owner[hyp]],
                         floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx])
         return self._geometry(pred, scen, rows)
-
-    def _idle_reason(self) -> str:
-        s = self.settings
-        if self._current != self.behaviours.nominal_index:
-            return "past and clear: resume the route (rule 8(d))"
-        return (f"follow the route: no target inside the preferred passing distance within "
-                f"{s.action_tcpa:.0f} s and {s.action_range:.0f} m")
 
 
 def _rows(pred: Prediction, first: int, count: int) -> Prediction:
