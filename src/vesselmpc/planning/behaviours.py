@@ -7,12 +7,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray
+from vesselmpc.conventions import BoolArray, FloatArray
 from vesselmpc.planning.settings import PlannerSettings
-
-BoolArray = NDArray[np.bool_]
 
 
 @dataclass(frozen=True)

@@ -10,10 +10,9 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.colav.colregs import Situation
-from vesselmpc.conventions import FloatArray, wrap_angle
+from vesselmpc.conventions import FloatArray, IntArray, wrap_angle
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
 from vesselmpc.planning.geometry_memo import take_rows
@@ -21,8 +20,6 @@ from vesselmpc.planning.labels import Label
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
-
-IntArray = NDArray[np.intp]
 
 
 def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],

@@ -8,11 +8,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray
-
-BoolArray = NDArray[np.bool_]
+from vesselmpc.conventions import BoolArray, FloatArray
 
 
 def floor_released(dn: FloatArray, de: FloatArray, vn: FloatArray, ve: FloatArray,

@@ -8,12 +8,10 @@ import dataclasses
 from collections.abc import Callable
 
 import numpy as np
-from numpy.typing import NDArray
 
+from vesselmpc.conventions import IntArray
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.predicted_paths import Prediction, take
-
-IntArray = NDArray[np.intp]
 
 
 class GeometryMemo:

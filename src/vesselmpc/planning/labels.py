@@ -10,16 +10,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.colav.colregs import ColregsConfig, Situation, classify_geometry
 from vesselmpc.colav.cpa import closest_approach
-from vesselmpc.conventions import FloatArray, wrap_angle
+from vesselmpc.conventions import BoolArray, FloatArray, wrap_angle
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.predicted_paths import OwnStart
 from vesselmpc.planning.settings import PlannerSettings
 
-BoolArray = NDArray[np.bool_]
 # rad: own course within this of the route's course is on it (for the labels' reference)
 _ON_COURSE = math.radians(5.0)
 

@@ -21,11 +21,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.colav.colregs import ColregsConfig
-from vesselmpc.conventions import FloatArray
+from vesselmpc.conventions import BoolArray, FloatArray, IntArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
@@ -41,9 +40,6 @@ from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.planning.stand_on_floors import StandOnFloors
 from vesselmpc.planning.target_motion import TargetMotion, TargetScenarios
-
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.intp]
 
 
 @dataclass(frozen=True)

@@ -9,9 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray
-
-IntArray = NDArray[np.int64]
+from vesselmpc.conventions import FloatArray, IntArray
 
 
 @dataclass(frozen=True)

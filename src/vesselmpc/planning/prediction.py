@@ -25,18 +25,14 @@ held over 900 s ran every starboard alteration straight on into the islands ahea
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray
+from vesselmpc.conventions import BoolArray, FloatArray, IntArray
 from vesselmpc.planning.floors import apply_floors
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction, ReturnMemo
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.route_return import step_returns
 from vesselmpc.planning.settings import PlannerSettings
 from vesselmpc.planning.stepwise_prediction import simulate_stepwise
-
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
 
 
 def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_speed: float,

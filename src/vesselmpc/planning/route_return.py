@@ -7,17 +7,12 @@ to the last bit the arithmetic of the step-at-a-time prediction."""
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray
+from vesselmpc.conventions import BoolArray, FloatArray, IntArray
 from vesselmpc.planning.floors import floor_raiser
 from vesselmpc.planning.predicted_paths import ReturnMemo
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
-
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
-
 
 _SCALAR_STEPS = 5.0
 """Distinct returns to a route of one leg are stepped one by one in Python floats

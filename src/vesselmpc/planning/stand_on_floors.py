@@ -7,9 +7,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray, wrap_angle
+from vesselmpc.conventions import BoolArray, FloatArray, wrap_angle
 from vesselmpc.planning.contact import DomainSet
 from vesselmpc.planning.floors import floor_released
 from vesselmpc.planning.labels import Label
@@ -17,7 +16,6 @@ from vesselmpc.planning.predicted_paths import OwnStart
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 
-BoolArray = NDArray[np.bool_]
 _STARBOARD_SIDE = math.radians(120.0)  # rad: bearings 0..this are "on the starboard side"
 _ASTERN_SECTOR = math.radians(112.5)  # rad: bearings beyond this are in the stern sector
 

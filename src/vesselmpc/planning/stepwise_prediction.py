@@ -5,15 +5,12 @@ lift along the prediction (``floor_release``)."""
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray
+from vesselmpc.conventions import BoolArray, FloatArray
 from vesselmpc.planning.floors import apply_floors, floor_released
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
-
-BoolArray = NDArray[np.bool_]
 
 
 def simulate_stepwise(route: Route, settings: PlannerSettings, start: OwnStart,
