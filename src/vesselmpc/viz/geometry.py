@@ -184,9 +184,18 @@ def domain_line(record: SimulationRecord, index: int) -> DomainLine | None:
     return DomainLine("ellipse", t, value, f"contact distance of the ellipses{extra}")
 
 
-def course(x: FloatArray) -> FloatArray:
-    """Course over ground ``chi = psi + atan2(v, u)`` (rad) of states (..., 6)."""
-    return np.asarray(x[..., 2] + np.arctan2(x[..., 4], x[..., 3]), dtype=float)
+COURSE_MIN_SPEED = 0.5
+"""Speed over ground (m/s) below which a course over ground is not shown. Near rest
+``atan2(v, u)`` turns with every small sway or reversal of surge (a ship stopping to
+give way drew spikes of tens of degrees); 0.5 m/s (about 1 kn) is the default of the
+scoring's ``course_min_speed`` (:mod:`vesselmpc.evaluation.scoring_config`)."""
+
+
+def course(x: FloatArray, min_speed: float = COURSE_MIN_SPEED) -> FloatArray:
+    """Course over ground ``chi = psi + atan2(v, u)`` (rad) of states (..., 6), NaN
+    where the speed over ground ``hypot(u, v)`` is below ``min_speed`` (m/s)."""
+    chi = np.asarray(x[..., 2] + np.arctan2(x[..., 4], x[..., 3]), dtype=float)
+    return np.where(np.hypot(x[..., 3], x[..., 4]) >= min_speed, chi, np.nan)
 
 
 def nice_scale(value: float) -> float:

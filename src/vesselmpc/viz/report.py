@@ -22,12 +22,15 @@ from pathlib import Path
 from typing import Any
 
 from vesselmpc.sim.recording import SimulationRecord
+from vesselmpc.viz.cells import cell, fmt, heading
 from vesselmpc.viz.labels import observer_in
 from vesselmpc.viz.values import finite_float
 
 FIGURE_ORDER = ("trajectory.png", "encounter.png", "distances.png", "states.png",
                 "inputs.png", "disturbance.png", "solve_time.png")
 ANIMATION = "animation.gif"
+SENTENCES = ("first_alteration",)
+"""Summary keys of a target whose cells hold a sentence (left-aligned, wrapped)."""
 R7_FRACTION = 0.05
 R7_NOTE = ("R7 is the source's requirement that one solve of the optimal control problem "
            "takes at most 5 % of the sample time Ts (for Ts = 5 s: 250 ms), leaving the rest "
@@ -165,16 +168,6 @@ def load_run(directory: str | Path, render_missing: bool = True,
 
 
 # -- values ----------------------------------------------------------------------------
-def fmt(value: Any) -> str:
-    """A number for a table cell (3-4 significant digits), or an en dash."""
-    number = finite_float(value)
-    if number is None:
-        return "–" if value is None or isinstance(value, float) else html.escape(str(value))
-    if number != 0.0 and (abs(number) >= 1e5 or abs(number) < 1e-2):
-        return f"{number:.3g}"
-    return f"{number:.4g}" if abs(number) < 1e4 else f"{number:.0f}"
-
-
 def min_distance(run: RunData) -> float | None:
     """Our minimum centre distance to any target, m (summary, else the record)."""
     value = finite_float(run.summary.get("min_distance_m"))
@@ -319,48 +312,7 @@ def _comparison_table(runs: list[RunData]) -> str:
             f'</thead><tbody>{body}</tbody></table></div>')
 
 
-def _labels_text(labels: Any) -> str:
-    """Situation labels with their times in any of the usual shapes."""
-    if labels is None:
-        return "–"
-    if isinstance(labels, str):
-        return labels
-    if isinstance(labels, dict):
-        return ", ".join(f"{k} ({fmt(v)} s)" for k, v in labels.items())
-    parts = []
-    for item in labels if isinstance(labels, list) else [labels]:
-        if isinstance(item, dict):
-            time = next((item[k] for k in ("t", "time", "time_s", "t_s", "start") if k in item),
-                        None)
-            name = next((item[k] for k in ("label", "situation", "name") if k in item), item)
-            parts.append(f"{name} from {fmt(time)} s" if time is not None else str(name))
-        elif isinstance(item, list | tuple) and len(item) == 2:
-            first, second = item
-            if finite_float(first) is not None:
-                parts.append(f"{second} from {fmt(first)} s")
-            else:
-                parts.append(f"{first} from {fmt(second)} s")
-        else:
-            parts.append(str(item))
-    return "; ".join(parts) if parts else "–"
-
-
-_UNITS = {"_m": "m", "_deg": "deg", "_s": "s", "_ms": "ms", "_m_s": "m/s"}
-
-
-def _heading(key: str) -> str:
-    """``min_clearance_m`` -> ``min clearance [m]``."""
-    for suffix, unit in sorted(_UNITS.items(), key=lambda kv: -len(kv[0])):
-        if key.endswith(suffix):
-            return key[: -len(suffix)].replace("_", " ") + f" [{unit}]"
-    return key.replace("_", " ")
-
-
-def _cell(value: Any) -> str:
-    """A table cell for any summary value (numbers formatted, containers as JSON)."""
-    if isinstance(value, list | dict):
-        return _e(json.dumps(value))
-    return fmt(value)
+_LEFT = ' class="left"'
 
 
 def _targets_table(run: RunData) -> str:
@@ -371,16 +323,19 @@ def _targets_table(run: RunData) -> str:
     extra = sorted({k for t in targets for k in _dict(t) if k not in known})
     head = ('<tr><th class="first">target</th><th class="left">COLREGs labels (time)</th>'
             '<th>passing side</th><th>min distance [m]</th><th>t CPA [s]</th>'
-            + "".join(f"<th>{_e(_heading(k))}</th>" for k in extra) + "</tr>")
+            + "".join(f"<th{_LEFT if k in SENTENCES else ''}>{_e(heading(k))}</th>"
+                      for k in extra) + "</tr>")
     rows = []
     for item in targets:
         t = _dict(item)
         rows.append(
             f'<tr><td class="first">{_e(t.get("id", "?"))}</td>'
-            f'<td class="left">{_e(_labels_text(t.get("labels")))}</td>'
-            f'<td>{_e(t.get("passing_side", "–"))}</td><td>{fmt(t.get("min_distance_m"))}</td>'
+            f'<td class="left">{cell("labels", t.get("labels"))}</td>'
+            f'<td>{cell("passing_side", t.get("passing_side"))}</td>'
+            f'<td>{fmt(t.get("min_distance_m"))}</td>'
             f'<td>{fmt(t.get("t_cpa_s"))}</td>'
-            + "".join(f"<td>{_cell(t.get(k))}</td>" for k in extra) + "</tr>")
+            + "".join(f"<td{_LEFT if k in SENTENCES else ''}>{cell(k, t.get(k))}</td>"
+                      for k in extra) + "</tr>")
     return (f'<h3>COLREGs and closest approach per target</h3><div class="table-wrap">'
             f'<table class="targets"><thead>{head}</thead><tbody>{"".join(rows)}</tbody>'
             f'</table></div>')

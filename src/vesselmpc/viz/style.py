@@ -16,6 +16,7 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from numpy.typing import NDArray
 
 from vesselmpc.conventions import FloatArray
 
@@ -82,14 +83,40 @@ def save(fig: Figure, path: Path) -> Path:
     return path
 
 
-def break_at_wraps(t: FloatArray, angle: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Angle (rad) as degrees in (-180, 180], with NaN at the wraps, and matching ``t``.
+ANGLE_WINDOWS = (-180.0, 0.0, -90.0, 90.0)
+"""Lower edges (deg) of the 360 deg ranges an angle plot may use, preferred first:
+±180 deg, 0-360 deg, -90-270 deg, 90-450 deg."""
+
+
+def wrap_degrees(angle: FloatArray, low: float = -180.0) -> FloatArray:
+    """Angle (rad) as degrees in ``[low, low + 360)`` (NaN stays NaN)."""
+    return np.asarray(low + np.mod(np.degrees(np.asarray(angle, dtype=float)) - low, 360.0))
+
+
+def _wraps(deg: FloatArray) -> NDArray[np.intp]:
+    """Indices ``k`` where the line jumps by more than half a turn from ``k`` to ``k + 1``."""
+    with np.errstate(invalid="ignore"):
+        return np.flatnonzero(np.abs(np.diff(deg)) > 180.0)
+
+
+def angle_window(*angles: FloatArray) -> float:
+    """The lower edge (deg) of :data:`ANGLE_WINDOWS` at which the lines of ``angles``
+    (rad) wrap least often (the first such): ±180 deg unless the ship heads about
+    south, or turns through 180 deg, where another window keeps the line whole."""
+    counts = [sum(_wraps(wrap_degrees(a, low)).size for a in angles) for low in ANGLE_WINDOWS]
+    return ANGLE_WINDOWS[int(np.argmin(counts))]
+
+
+def break_at_wraps(t: FloatArray, angle: FloatArray,
+                   low: float = -180.0) -> tuple[FloatArray, FloatArray]:
+    """Angle (rad) as degrees in ``[low, low + 360)``, with NaN at the wraps, and
+    matching ``t``.
 
     The NaN breaks the line where the angle jumps by a full turn, so a plot does not
     draw a vertical stroke across the axes.
     """
-    deg = np.degrees(np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2.0 * np.pi))
-    jumps = np.flatnonzero(np.abs(np.diff(deg)) > 180.0)
+    deg = wrap_degrees(angle, low)
+    jumps = _wraps(deg)
     if not jumps.size:
         return np.asarray(t, dtype=float), deg
     return (np.insert(np.asarray(t, dtype=float), jumps + 1, np.nan),

@@ -16,15 +16,20 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.text import Annotation
 
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.viz import geometry as geo
 from vesselmpc.viz import style
 from vesselmpc.viz.labels import observer_enabled, run_title
+from vesselmpc.viz.placement import LabelGroup, arrange_labels
 from vesselmpc.viz.values import finite_float
 
 R7_FRACTION = 0.05
 """Requirement R7: the solve time is at most 5 % of the sample time."""
+
+MINIMUM_RADII = (26.0, 44.0, 62.0, 80.0, 98.0)
+"""Rings (points) of the candidate places of the label of a closest approach."""
 
 SITUATION_COLOURS = {  # kept apart from the target colours of :mod:`style`
     "safe": "0.85", "head_on": "#c0392b", "overtaking": "#16a085", "overtaken": "#7f8c8d",
@@ -50,7 +55,13 @@ def _legend_below(fig: Figure, entries: list[tuple[str, dict[str, Any]]]) -> Non
 
 @style.styled
 def plot_states(record: SimulationRecord, path: Path) -> Path:
-    """x, y, psi, course chi, u, v, r and the position error against the reference."""
+    """x, y, psi, course chi, u, v, r and the position error against the reference.
+
+    Heading and course share one 360 deg window (:func:`style.angle_window`: ±180 deg
+    unless another breaks the lines less), with a gap at each wrap. The course over
+    ground ``chi = psi + atan2(v, u)`` is left blank where the speed over ground is
+    below :data:`geometry.COURSE_MIN_SPEED`.
+    """
     fig, axes = _time_panels(11.0, 4, 2)
     ft, fx = np.asarray(record.fine_t), np.asarray(record.fine_x)
     t, xr = np.asarray(record.t), np.asarray(record.x_ref)
@@ -58,18 +69,19 @@ def plot_states(record: SimulationRecord, path: Path) -> Path:
         ("north x [m]", "north position", fx[:, 0], xr[:, 0]),
         ("east y [m]", "east position", fx[:, 1], xr[:, 1]),
         ("heading psi [deg]", "heading (clockwise from north)", fx[:, 2], xr[:, 2]),
-        ("course chi [deg]", "course over ground chi = psi + atan2(v, u)", geo.course(fx),
-         geo.course(xr)),
+        ("course chi [deg]", f"course over ground chi, blank below {geo.COURSE_MIN_SPEED:g} m/s",
+         geo.course(fx), geo.course(xr)),
         ("surge u [m/s]", "surge velocity", fx[:, 3], xr[:, 3]),
         ("sway v [m/s]", "sway velocity (+ to starboard)", fx[:, 4], xr[:, 4]),
         ("yaw rate r [deg/s]", "yaw rate", np.degrees(fx[:, 5]), np.degrees(xr[:, 5])),
     ]
+    low = style.angle_window(*[a for p in panels if "[deg]" in p[0] for a in p[2:]])
     for ax, (label, title, own, ref) in zip(axes.flat, panels, strict=False):
         if "[deg]" in label:
-            ax.plot(*style.break_at_wraps(ft, own), color=style.OWN)
-            ax.plot(*style.break_at_wraps(t, ref), ls="--", color=style.REFERENCE)
-            ax.set_ylim(-185.0, 185.0)
-            ax.set_yticks([-180, -90, 0, 90, 180])
+            ax.plot(*style.break_at_wraps(ft, own, low), color=style.OWN)
+            ax.plot(*style.break_at_wraps(t, ref, low), ls="--", color=style.REFERENCE)
+            ax.set_ylim(low - 5.0, low + 365.0)
+            ax.set_yticks(np.arange(low, low + 361.0, 90.0))
         else:
             ax.plot(ft, own, color=style.OWN)
             ax.plot(t, ref, ls="--", color=style.REFERENCE)
@@ -82,7 +94,8 @@ def plot_states(record: SimulationRecord, path: Path) -> Path:
     ax.set_title("position error |p - p_ref| (log, floor 1 mm)")
     for ax in axes[-1]:
         _time_axis(ax)
-    fig.suptitle(f"{run_title(record)}: states and reference (angles wrapped to ±180 deg)")
+    fig.suptitle(f"{run_title(record)}: states and reference "
+                 "(angles in one 360 deg window, a gap at each wrap)")
     _legend_below(fig, [("own ship (plant, fine grid)", {"color": style.OWN}),
                         ("reference (control grid)", {"ls": "--", "color": style.REFERENCE}),
                         ("position error", {"color": "C3"})])
@@ -248,6 +261,7 @@ def plot_distances(record: SimulationRecord, path: Path) -> Path | None:
     dist = geo.target_distances(record)
     lines = [geo.domain_line(record, i) for i in range(len(record.targets))]
     ceiling = 0.0
+    minima: list[Annotation] = []
     for i, info in enumerate(record.targets):
         colour = style.target_colour(i)
         line = lines[i]
@@ -262,12 +276,11 @@ def plot_distances(record: SimulationRecord, path: Path) -> Path | None:
                     ax.fill_between(ft, 0.0, dist[i], where=inside, color="C3", alpha=0.25,
                                     label=f"{info.id}: inside the domain")
             ax.plot(ft[idx], dist[i, idx], "v", color=colour, ms=7)
-        axes[1].annotate(f"min {dist[i, idx]:.1f} m at {ft[idx]:.0f} s",
-                         xy=(ft[idx], dist[i, idx]), xytext=(12, 22 + 16 * i),
-                         textcoords="offset points", fontsize=8, color=colour, zorder=6,
-                         bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": colour,
-                               "alpha": 0.9},
-                         arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.7})
+        minima.append(axes[1].annotate(
+            f"min {dist[i, idx]:.1f} m at {ft[idx]:.0f} s", xy=(ft[idx], dist[i, idx]),
+            xytext=(12, 22), textcoords="offset points", fontsize=8, color=colour, zorder=6,
+            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": colour, "alpha": 0.9},
+            arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.7}))
         size = float(np.nanmax(line.value)) if line is not None else 0.0
         ceiling = max(ceiling, 4.0 * size, 2.5 * float(dist[i, idx]))
     axes[0].set_ylim(bottom=0.0)
@@ -286,4 +299,5 @@ def plot_distances(record: SimulationRecord, path: Path) -> Path | None:
     fig.suptitle(f"{run_title(record)}: distances to targets"
                  + ({"circle": " (circular domains)", "ellipse": " (elliptical domains)"}
                     .get(record.domain or "", "")))
+    arrange_labels(fig, [(axes[1], [LabelGroup(minima, MINIMUM_RADII, required=True)])])
     return style.save(fig, path)

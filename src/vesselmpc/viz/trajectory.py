@@ -19,8 +19,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Polygon
-from matplotlib.text import Annotation, Text
-from matplotlib.transforms import Bbox
+from matplotlib.text import Annotation
 
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.viz import geometry as geo
@@ -28,6 +27,7 @@ from vesselmpc.viz import style
 from vesselmpc.viz.chart import draw_record_chart
 from vesselmpc.viz.geodetic_axes import add_latlon_axes
 from vesselmpc.viz.labels import run_title
+from vesselmpc.viz.placement import LabelGroup, arrange_labels
 
 REGULAR_MARKS = 6
 """Number of regular times at which ships are drawn on the overview."""
@@ -68,7 +68,8 @@ def _ship(ax: Axes, north: float, east: float, psi: float, length: float, beam: 
     """Hull (filled) and domain outline of one ship at one time."""
     alpha = 0.95 if strong else 0.55
     ax.add_patch(Polygon(geo.hull_outline(north, east, psi, length, beam, scale),
-                         closed=True, fc=colour, ec="black", lw=0.6, alpha=alpha, zorder=5))
+                         closed=True, fc=colour, ec="black", lw=0.6, alpha=alpha, zorder=5,
+                         gid="hull"))
     if domain is None:
         return
     outline = domain.outline(north, east, psi)
@@ -95,7 +96,8 @@ def _draw_ships_at(ax: Axes, record: SimulationRecord, k: int, scale: float, str
                    f"own domain R = {own_draw.semi_major:g} m" if own_draw.kind == "circle"
                    else f"own domain {own_draw.semi_major:g} m x {own_draw.semi_minor:g} m")
     if time_label:
-        _time_label(ax, float(x[1]), float(x[0]), float(record.fine_t[k]), style.OWN, 1)
+        _time_label(ax, float(x[1]), float(x[0]), float(record.fine_t[k]), style.OWN, 1,
+                    strong)
     for i, info in enumerate(record.targets):
         if only is not None and i != only:
             continue
@@ -110,15 +112,19 @@ def _draw_ships_at(ax: Axes, record: SimulationRecord, k: int, scale: float, str
                     else f"domain of {info.id}: {dom.semi_major:g} m x {dom.semi_minor:g} m")
             legend.add(Patch(fc=colour, alpha=0.25, ec=colour), text)
         if time_label:
-            _time_label(ax, float(row[1]), float(row[0]), float(record.fine_t[k]), colour, -1)
+            _time_label(ax, float(row[1]), float(row[0]), float(record.fine_t[k]), colour, -1,
+                        strong)
 
 
 def _time_label(ax: Axes, east: float, north: float, time: float, colour: str,
-                side: int) -> None:
-    """Small time stamp beside a ship: right of it (``side`` 1) or left (-1)."""
+                side: int, strong: bool) -> None:
+    """Small time stamp beside a ship, preferably right of it (``side`` 1) or left (-1);
+    moved or hidden by :func:`_arrange` so that it overlaps no other label. The stamps
+    of ``strong`` ships (at a CPA) are placed first."""
     ax.annotate(f"{time:.0f} s", xy=(east, north), xytext=(8 * side, -11),
                 textcoords="offset points", fontsize=8, color=colour, zorder=6,
-                ha="left" if side > 0 else "right", annotation_clip=True)
+                ha="left" if side > 0 else "right", annotation_clip=True,
+                gid="time cpa" if strong else "time")
 
 
 def _reference_ship(ax: Axes, record: SimulationRecord, time: float, scale: float,
@@ -165,7 +171,7 @@ def _horizons(ax: Axes, record: SimulationRecord, steps: list[int], legend: _Leg
                           color=style.PREDICTION, zorder=4.5)
         ax.annotate(f"plan at {record.t[k]:.0f} s", xy=(float(pred[-1, 1]), float(pred[-1, 0])),
                     xytext=(6, 4), textcoords="offset points", fontsize=7.5,
-                    color=style.PREDICTION, zorder=6, clip_on=True)
+                    color=style.PREDICTION, zorder=6, clip_on=True, gid="plan")
         legend.add(line, "predicted horizon (NMPC plan)")
 
 
@@ -188,71 +194,47 @@ def horizon_steps(record: SimulationRecord, limit: int = 3) -> list[int]:
     return sorted(set(steps))[:limit]
 
 
-def _cpa_marks(ax: Axes, record: SimulationRecord, scale: float,
-               legend: _Legend) -> list[Annotation]:
-    """Ships at each target's CPA, the CPA line and its label (returned, to be placed)."""
+def _cpa_marks(ax: Axes, record: SimulationRecord, scale: float, legend: _Legend) -> None:
+    """Ships at each target's CPA, the CPA line and its label (placed by :func:`_arrange`)."""
     dist = geo.target_distances(record)
-    labels = []
     for i, idx in enumerate(geo.cpa_indices(record)):
         _draw_ships_at(ax, record, idx, scale, True, legend, time_label=False, only=i)
         own = np.asarray(record.fine_x)[idx]
         tgt = np.asarray(record.targets_fine[i])[idx]
         ax.plot([own[1], tgt[1]], [own[0], tgt[0]], color="black", lw=0.9, zorder=6)
         text = f"CPA {record.targets[i].id}: {dist[i, idx]:.0f} m\nat {record.fine_t[idx]:.0f} s"
-        labels.append(ax.annotate(
+        ax.annotate(
             text, xy=(0.5 * (own[1] + tgt[1]), 0.5 * (own[0] + tgt[0])), xytext=(12, 12),
             textcoords="offset points", fontsize=8, zorder=7, gid=f"cpa {record.targets[i].id}",
             bbox={"boxstyle": "round,pad=0.25", "fc": "white", "ec": "0.6", "alpha": 0.85},
-            arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.7}))
-    return labels
+            arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.7})
 
 
-LABEL_OFFSETS = [(r * dx, r * dy) for r in (14.0, 34.0, 60.0, 90.0)
-                 for dx, dy in ((1, 1), (1, -1), (-1, 1), (-1, -1), (0, 1.3), (0, -1.3),
-                                (1.4, 0), (-1.4, 0))]
-"""Candidate offsets (points) of a CPA label from its point, nearest first."""
+CPA_RADII = (14.0, 34.0, 60.0, 90.0)
+"""Rings (points) of the candidate places of a CPA label around the CPA."""
+TIME_RADII = (10.0, 18.0, 30.0)
+"""Rings (points) of the candidate places of a time stamp or a plan label."""
 
 
-def _text_box(text: Text, renderer: Any) -> Bbox:
-    """The box of a text without an annotation's arrow, display units, padded 3 px."""
-    return Text.get_window_extent(text, renderer).padded(3.0)
+def _label_groups(ax: Axes) -> tuple[Axes, list[LabelGroup]]:
+    """The labels of a plan view in the order they are placed (:mod:`.placement`):
+    CPA labels (always shown), time stamps of the ships at a CPA, the other time
+    stamps, the plan labels; all of them kept off the hulls where there is room."""
+    texts = [t for t in ax.texts if isinstance(t, Annotation)]
+
+    def kind(gid: str) -> list[Annotation]:
+        return [t for t in texts if str(t.get_gid()) == gid]
+
+    cpa = [t for t in texts if str(t.get_gid()).startswith("cpa ")]
+    hulls = [p for p in ax.patches if p.get_gid() == "hull"]
+    return ax, [LabelGroup(cpa, CPA_RADII, required=True, avoid=hulls),
+                LabelGroup(kind("time cpa") + kind("time"), TIME_RADII, avoid=hulls),
+                LabelGroup(kind("plan"), TIME_RADII, avoid=hulls)]
 
 
-def place_labels(ax: Axes, labels: list[Annotation]) -> None:
-    """Move each label to the nearest candidate offset (:data:`LABEL_OFFSETS`) where it
-    stays inside the axes and overlaps neither the labels placed before it nor the
-    other texts of the axes (time stamps, plan labels); the least crowded one if none
-    is free. The figure is laid out first so that the boxes are final."""
-    if not labels:
-        return
-    fig = ax.get_figure(root=True)
-    assert fig is not None
-    canvas: Any = fig.canvas
-    canvas.draw()
-    renderer = canvas.get_renderer()
-    frame = ax.get_window_extent(renderer)
-    taken = [_text_box(t, renderer) for t in ax.texts
-             if t not in labels and t.get_visible() and t.get_text()]
-    for label in labels:
-        best: tuple[int, Bbox, tuple[float, float]] | None = None
-        for dx, dy in LABEL_OFFSETS:
-            label.set_horizontalalignment("left" if dx >= 0 else "right")
-            label.set_verticalalignment("bottom" if dy >= 0 else "top")
-            label.xyann = (dx, dy)
-            box = _text_box(label, renderer)
-            inside = (box.x0 >= frame.x0 and box.x1 <= frame.x1 and box.y0 >= frame.y0
-                      and box.y1 <= frame.y1)
-            clashes = sum(box.overlaps(other) for other in taken) + (0 if inside else 100)
-            if best is None or clashes < best[0]:
-                best = (clashes, box, (dx, dy))
-            if clashes == 0:
-                break
-        assert best is not None
-        dx, dy = best[2]
-        label.set_horizontalalignment("left" if dx >= 0 else "right")
-        label.set_verticalalignment("bottom" if dy >= 0 else "top")
-        label.xyann = (dx, dy)
-        taken.append(best[1])
+def _arrange(fig: Figure, axes: list[Axes]) -> None:
+    """Place the labels of the plan views ``axes`` of ``fig`` so that none overlaps."""
+    arrange_labels(fig, [_label_groups(ax) for ax in axes])
 
 
 def _finish(ax: Axes, title: str, adjustable: Literal["box", "datalim"] = "datalim",
@@ -296,18 +278,18 @@ def _zoom_limits(ax: Axes, points: np.ndarray, margin: float) -> None:
 
 
 def _plan(ax: Axes, record: SimulationRecord, legend: _Legend, scale: float,
-          times: np.ndarray, horizon_at: list[int], cpa: bool) -> list[Annotation]:
-    """Tracks, ships at ``times`` (s), CPA marks and predicted horizons on one axes;
-    returns the CPA labels (to be placed once the figure is laid out)."""
+          times: np.ndarray, horizon_at: list[int], cpa: bool) -> None:
+    """Tracks, ships at ``times`` (s), CPA marks and predicted horizons on one axes
+    (their labels are placed by :func:`_arrange` once the figure is laid out)."""
     _tracks(ax, record, legend)
     for time in times:
         k = geo.fine_at(record, float(time))
         _draw_ships_at(ax, record, k, scale, False, legend, time_label=True)
         if not record.targets:
             _reference_ship(ax, record, float(record.fine_t[k]), scale, legend)
-    labels = _cpa_marks(ax, record, scale, legend) if cpa else []
+    if cpa:
+        _cpa_marks(ax, record, scale, legend)
     _horizons(ax, record, horizon_at, legend)
-    return labels
 
 
 def plot_trajectory(record: SimulationRecord, path: Path) -> Path:
@@ -342,7 +324,7 @@ def trajectory_figure(record: SimulationRecord) -> Figure:
     land = draw_record_chart(ax, record.scenario, _track_points(record))
     for handle in land:
         legend.add(handle, str(handle.get_label()))
-    cpa_labels = _plan(ax, record, legend, scale, times,
+    _plan(ax, record, legend, scale, times,
                        [] if window else horizon_steps(record), cpa=True)
     if not land:
         ax.margins(0.07)
@@ -364,7 +346,7 @@ def trajectory_figure(record: SimulationRecord) -> Figure:
     fig.suptitle(f"{run_title(record)}: plan view")
     fig.legend(legend.handles, legend.labels, loc="outside lower center", ncols=4,
                frameon=False)
-    place_labels(ax, cpa_labels)
+    _arrange(fig, fig.axes)
     return fig
 
 
@@ -416,4 +398,5 @@ def encounter_figure(record: SimulationRecord) -> Figure | None:
     else:
         fig.legend(legend.handles, legend.labels, loc="outside lower center", ncols=3,
                    frameon=False)
+    _arrange(fig, [ax for ax in fig.axes if ax.axison])
     return fig
