@@ -12,11 +12,13 @@ keeps its least crowded place; any other such label is hidden, so that on a crow
 plot (a long run, ships close together) fewer labels show but none overlap.
 
 The figure is drawn once before placing, with the labels kept out of the layout, so
-the boxes measured are the final ones.
+the boxes measured are the final ones. An axis whose tick labels overlap (large
+coordinates on a narrow panel) first gets fewer ticks (:func:`fit_ticks`).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -24,8 +26,10 @@ from typing import Any
 
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
+from matplotlib.axis import Axis, XAxis
 from matplotlib.figure import Figure
 from matplotlib.text import Annotation, Text
+from matplotlib.ticker import MaxNLocator
 from matplotlib.transforms import Bbox
 
 DIRECTIONS = tuple((math.cos(math.radians(a)), math.sin(math.radians(a)))
@@ -33,6 +37,8 @@ DIRECTIONS = tuple((math.cos(math.radians(a)), math.sin(math.radians(a)))
 """Unit directions of the candidate offsets: east, north-east, ..., south-east."""
 PAD = 2.0
 """Gap kept between two label boxes, pixels."""
+TICK_ROUNDS = 5
+"""At most this many times is an axis given fewer ticks."""
 
 
 @dataclass(frozen=True)
@@ -93,6 +99,10 @@ def arrange_labels(fig: Figure, plans: Sequence[tuple[Axes, Sequence[LabelGroup]
         label.set_in_layout(False)
     canvas: Any = fig.canvas
     canvas.draw()
+    for _ in range(TICK_ROUNDS):
+        if not fit_ticks(fig, canvas.get_renderer()):
+            break
+        canvas.draw()
     renderer = canvas.get_renderer()
     for ax, groups in plans:
         _arrange_axes(ax, groups, renderer)
@@ -132,3 +142,39 @@ def _offset(label: Annotation) -> tuple[float, float]:
     """The offset (points) the label was drawn with."""
     dx, dy = label.get_position()
     return float(dx), float(dy)
+
+
+def drawn_tick_labels(axis: Axis) -> list[Text]:
+    """The tick labels matplotlib draws on ``axis``: of the ticks in view, visible and
+    not empty (the axis keeps labels of ticks outside the view, which are not drawn)."""
+    lo, hi = sorted(float(v) for v in axis.get_view_interval())
+    eps = 1e-9 * max(hi - lo, 1e-300)
+    return [label for tick in axis.get_major_ticks() if lo - eps <= tick.get_loc() <= hi + eps
+            for label in (tick.label1, tick.label2) if label.get_visible() and label.get_text()]
+
+
+def _crowded_axis(axis: Axis, renderer: Any) -> int | None:
+    """The number of tick labels drawn on ``axis`` if two of them overlap, else None."""
+    shown = drawn_tick_labels(axis)
+    boxes = [t.get_window_extent(renderer).padded(PAD) for t in shown]
+    boxes.sort(key=lambda b: float(b.x0 if isinstance(axis, XAxis) else b.y0))
+    if any(a.overlaps(b) for a, b in itertools.pairwise(boxes)):
+        return len(shown)
+    return None
+
+
+def fit_ticks(fig: Figure, renderer: Any) -> bool:
+    """Give each axis of ``fig`` (secondary axes too) whose tick labels overlap fewer
+    ticks; True when any axis changed (the figure must be drawn again)."""
+    changed = False
+    for ax in fig.axes:
+        for part in [ax, *ax.child_axes]:
+            if not part.axison:
+                continue
+            for axis in (part.xaxis, part.yaxis):
+                count = _crowded_axis(axis, renderer)
+                if count is not None and count > 2:
+                    axis.set_major_locator(MaxNLocator(nbins=count - 2,
+                                                       steps=[1, 2, 2.5, 5, 10]))
+                    changed = True
+    return changed
