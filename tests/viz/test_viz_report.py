@@ -9,6 +9,7 @@ from pathlib import Path
 from PIL import Image
 from viz_records import crossing_ellipse_record, head_on_record, tracking_record, write_run
 
+from vesselmpc.viz.cells import alteration_text
 from vesselmpc.viz.report import comparisons, load_run, write_report
 
 
@@ -73,3 +74,43 @@ def test_comparison_pairs_runs_of_one_scenario(tmp_path: Path) -> None:
     assert run.images == [] and run.animation is None
     assert comparisons([run]) == []
     assert run.observer is True
+
+
+def test_first_alteration_reads_as_a_sentence() -> None:
+    full = {"t_s": 412.0, "range_m": 2140.0, "tcpa_s": 380.4, "side": "starboard",
+            "size_deg": 32.2}
+    assert alteration_text(full) == "starboard 32° at 412 s, 2.1 km, TCPA 380 s"
+    assert alteration_text({**full, "range_m": 850.0}) == (
+        "starboard 32° at 412 s, 850 m, TCPA 380 s")
+    # fields may be missing or None (older summaries, other measures)
+    assert alteration_text({"side": "port", "size_deg": 37.0, "t_s": None}) == "port 37°"
+    assert alteration_text({"t_s": 60.0, "tcpa_s": None}) == "at 60 s"
+    assert alteration_text(None) == "none"
+    assert alteration_text({}) == "–"
+    # fields added later are shown by name, with their unit
+    assert alteration_text({**full, "heading_change_deg": 30.5}) == (
+        "starboard 32° at 412 s, 2.1 km, TCPA 380 s, heading change 30.5 deg")
+
+
+def test_no_table_cell_shows_raw_json(tmp_path: Path) -> None:
+    record = head_on_record()
+    record.summary["targets"][0].update({
+        "first_alteration": {"t_s": 300.0, "range_m": 4465.1, "tcpa_s": 400.0,
+                             "side": "starboard", "size_deg": 30.17},
+        "collision": False, "crossed_ahead_m": None, "port_turn_17c": True,
+        "flags": ["late", "small"], "window_s": [120.0, 480.0],
+        "rule_scores": {"rule_14": 1.0, "rule_8_m": 0.25}})
+    write_run(record, tmp_path / "run")
+    page = write_report([tmp_path / "run"], tmp_path / "report.html",
+                        render_missing=False).read_text()
+    body = re.sub(r"<pre>.*?</pre>", "", page, flags=re.S)  # "all summary values" is JSON
+    cells = [re.sub(r"<[^>]+>", "", c)  # the text of each cell, without its markup
+             for c in re.findall(r"<td[^>]*>(.*?)</td>", body, flags=re.S)]
+    assert cells
+    raw = [c for c in cells if re.search(r"[{}\[\]\"]|&quot;|\b(True|False|None|null)\b", c)]
+    assert raw == []
+    text = " | ".join(cells)
+    assert "starboard 30° at 300 s, 4.5 km, TCPA 400 s" in text
+    assert "late, small" in text and "120, 480" in text
+    assert "rule 14 1; rule 8 0.25 m" in text
+    assert "no" in cells and "yes" in cells  # booleans in words
