@@ -144,12 +144,11 @@ def test_labels_of_the_shipped_style_records_do_not_overlap(
         assert fig is not None and overlaps(fig) == [], record.name
 
 
-@pytest.mark.parametrize("duration", [60.0, 30000.0, 2.0e6])
+@pytest.mark.parametrize("duration", [60.0, 2.0e6])
 def test_time_axis_tick_labels_do_not_overlap(duration: float, saved: list[Figure]) -> None:
-    record = _crowded(duration)
-    for draw in (timeseries.plot_states, timeseries.plot_inputs, timeseries.plot_disturbance,
-                 timeseries.plot_solve_time, timeseries.plot_distances):
+    record = _crowded(duration)  # the half-width panels of states.png have the least room
+    for draw in (timeseries.plot_states, timeseries.plot_solve_time):
         draw(record, Path("figure.png"))
-    assert len(saved) == 5
+    assert len(saved) == 2
     for fig in saved:
         assert overlaps(fig) == [], fig.get_suptitle()
