@@ -54,8 +54,9 @@ RESCUE_CHUNK = 1
 chunks let the budgets stop the rescue (the scenarios' default, 0, does not)."""
 
 STEP_BUDGET_MS = 20.0
-"""The suite's ``controller.step_budget_ms``: the real-time setting (the scenarios'
-default, none, keeps simulations exactly repeatable whatever the machine's load)."""
+"""The suite's ``controller.step_budget_ms``: the real-time setting, a wall-clock
+deadline as in the live runtime (the suite runs with ``wall_clock_deadlines``; a
+simulation only counts the steps over it and repeats to the bit whatever the load)."""
 
 
 def scale_scenario(domain: str, n_targets: int, mode: str = "planned",
@@ -134,7 +135,7 @@ def _run(raw: dict[str, Any]) -> dict[str, Any]:
     cpu = time.process_time()
     with (capture_solver_output() as solver, slot_timer() as slot_times,
           step_cpu_timer() as cpu_times):
-        record = run_scenario(scenario)
+        record = run_scenario(scenario, wall_clock_deadlines=True)
     cpu = time.process_time() - cpu
     summary = run_summary(record)
     planner_times = np.asarray(record.planner.get("compute_time", []), dtype=float)

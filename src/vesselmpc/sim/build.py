@@ -155,8 +155,10 @@ def build_description(scenario: schema.Scenario) -> OcpDescription:
 
 def build_controller(scenario: schema.Scenario, description: OcpDescription, backend: str,
                      reference: Reference, observer: Observer | None,
-                     avoidance: TargetPlanner | None) -> NMPCController:
-    """The NMPC of a ship of the scenario, with the rescue solver when it avoids."""
+                     avoidance: TargetPlanner | None,
+                     wall_clock_deadlines: bool = False) -> NMPCController:
+    """The NMPC of a ship of the scenario, with the rescue solver when it avoids
+    (``wall_clock_deadlines``: see :class:`~vesselmpc.control.controller.NMPCController`)."""
     rescue = None
     options = rescue_options(backend)
     if avoidance is not None and scenario.controller.rescue and options is not None:
@@ -183,7 +185,7 @@ def build_controller(scenario: schema.Scenario, description: OcpDescription, bac
                           schedule=SolveSchedule.model_validate(
                               c.model_dump(include=set(SolveSchedule.model_fields))),
                           planner=avoidance, rescue=rescue,
-                          safe_action=safe)
+                          safe_action=safe, wall_clock_deadlines=wall_clock_deadlines)
 
 
 def domain_shape(scenario: schema.Scenario) -> DomainShape | None:

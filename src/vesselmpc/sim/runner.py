@@ -72,7 +72,8 @@ class _Log:
 
 def run_scenario(scenario: Scenario, backend: str | None = None,
                  progress: Progress | None = None,
-                 traffic: Traffic | None = None) -> SimulationRecord:
+                 traffic: Traffic | None = None,
+                 wall_clock_deadlines: bool = False) -> SimulationRecord:
     """Simulate ``scenario`` in closed loop; returns everything recorded.
 
     Args:
@@ -81,6 +82,9 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
         progress: called as ``progress(step, total)`` after every step.
         traffic: recorded targets seen through a receiver (``vesselmpc replay``),
             instead of the scenario's targets.
+        wall_clock_deadlines: let ``controller.step_budget_ms`` cut a step's work on the
+            wall clock, as the live runtime does (benchmarks); off by default, so that a
+            simulation repeats to the bit whatever the machine's load (docs/determinism.md).
     """
     backend_name = backend or scenario.controller.backend
     description = build.build_description(scenario)
@@ -100,7 +104,8 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
     if field is not None and avoidance is not None and scenario.chart is not None:
         charted = ChartSlots(avoidance, description, field, scenario.chart.reach_m)
     controller = build.build_controller(scenario, description, backend_name, followed,
-                                        observer, avoidance if charted is None else charted)
+                                        observer, avoidance if charted is None else charted,
+                                        wall_clock_deadlines=wall_clock_deadlines)
     controlled = [tgt for tgt in targets if isinstance(tgt, ControlledTarget)]
     link: Traffic | AisLink | None = traffic
     if traffic is None and avoidance is not None:
