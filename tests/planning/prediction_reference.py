@@ -6,14 +6,11 @@ must give exactly these numbers."""
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
+from vesselmpc.conventions import BoolArray, FloatArray
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 
 def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_speed: float,

@@ -17,11 +17,9 @@ import pytest
 
 from vesselmpc.colav.domains import Domain
 from vesselmpc.colav.track import TargetTrack
-from vesselmpc.conventions import wrap_angle
+from vesselmpc.conventions import FloatArray, wrap_angle
 from vesselmpc.sim.controlled_target import ControlledTarget, state_row
 from vesselmpc.sim.plant import Segment
-
-FloatArray = np.ndarray
 
 
 class KinematicShip:

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field, replace
 from typing import Annotated, Literal, Protocol
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from pydantic import Field
 
 from vesselmpc.ais.encoder import position_sentences, static_sentences
@@ -42,11 +42,11 @@ from vesselmpc.ais.sources import AisFeed
 from vesselmpc.ais.tracker import TrackerConfig
 from vesselmpc.colav.domains import Domain
 from vesselmpc.colav.track import TargetTrack
+from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.validation import NonNegative, check_fields
 
-FloatArray = NDArray[np.float64]
 Probability = Annotated[float, Field(ge=0.0, lt=1.0)]
 """A loss probability in [0, 1)."""
 Kinematics = Callable[[float], Sequence[float]]

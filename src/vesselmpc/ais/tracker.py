@@ -43,7 +43,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.ais.reports import (
     COG_RESOLUTION,
@@ -53,11 +52,10 @@ from vesselmpc.ais.reports import (
     StaticReport,
 )
 from vesselmpc.colav.track import TargetTrack
+from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.targets.domain_size import SizedDomain, domain_for_size
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

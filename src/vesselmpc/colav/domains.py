@@ -21,14 +21,12 @@ from enum import StrEnum
 from typing import Any, Protocol, TypeVar
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from vesselmpc.colav.ellipse import EllipticDisk, exact_separate
 from vesselmpc.colav.geometry import ellipse_clearance
-from vesselmpc.conventions import FloatArray
+from vesselmpc.conventions import BoolArray, FloatArray
 from vesselmpc.errors import ConfigError
-
-BoolArray = NDArray[np.bool_]
 
 
 class DomainShape(StrEnum):

@@ -71,9 +71,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from vesselmpc.colav._expr import Expr, cos_sin
-from vesselmpc.conventions import FloatArray
-
-BoolArray = NDArray[np.bool_]
+from vesselmpc.conventions import BoolArray, FloatArray
 
 
 class EllipticDisk(NamedTuple):

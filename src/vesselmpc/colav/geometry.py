@@ -24,9 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from vesselmpc.colav.ellipse import EllipticDisk, exact_separate
-from vesselmpc.conventions import FloatArray
-
-BoolArray = NDArray[np.bool_]
+from vesselmpc.conventions import BoolArray, FloatArray
 
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 

@@ -15,17 +15,15 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.charts.halfplanes import fill_slots, load_kernel
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.control.controller import TargetPlanner
 from vesselmpc.control.ocp import OcpDescription
-from vesselmpc.conventions import StateIndex
+from vesselmpc.conventions import FloatArray, StateIndex
 from vesselmpc.errors import ConfigError
 
-FloatArray = NDArray[np.float64]
 _POS = slice(StateIndex.X, StateIndex.Y + 1)
 
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
+from vesselmpc.conventions import FloatArray
 
 
 @dataclass(frozen=True)

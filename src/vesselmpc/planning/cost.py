@@ -19,12 +19,10 @@ from shapely.geometry import LineString, Point
 
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.colav.colregs import Situation
+from vesselmpc.conventions import BoolArray, FloatArray
 from vesselmpc.planning.predicted_paths import Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 _RIGHT_ANGLE = 0.5 * np.pi
 

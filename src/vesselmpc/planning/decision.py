@@ -6,10 +6,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-from numpy.typing import NDArray
-
-FloatArray = NDArray[np.float64]
+from vesselmpc.conventions import FloatArray
 
 
 @dataclass(frozen=True)

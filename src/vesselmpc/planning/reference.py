@@ -11,14 +11,13 @@ reference inputs are the steady ones of the simplified model, ``tau_u = d11 u``,
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from vesselmpc.conventions import FloatArray
 from vesselmpc.guidance.base import Reference
 from vesselmpc.models.parameters import VesselSpec
 from vesselmpc.planning.decision import PlannedTrajectory
 from vesselmpc.planning.route import Route
-
-FloatArray = NDArray[np.float64]
 
 
 class PlannedReference:

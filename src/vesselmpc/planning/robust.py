@@ -32,11 +32,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
+from vesselmpc.conventions import FloatArray
 from vesselmpc.validation import NonNegative, Section
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

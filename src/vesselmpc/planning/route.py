@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from vesselmpc.conventions import FloatArray, IntArray
 from vesselmpc.errors import ConfigError
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 _EXTEND = 1.0e6  # m: the first and last legs continue this far beyond their waypoints
 

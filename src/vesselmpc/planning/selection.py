@@ -23,11 +23,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.colav.cpa import as_pair
-
-FloatArray = NDArray[np.float64]
+from vesselmpc.conventions import FloatArray
 
 
 @dataclass(frozen=True)

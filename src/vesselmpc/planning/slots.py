@@ -20,13 +20,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.colav.colregs import ColregsConfig, ColregsTracker, Situation
 from vesselmpc.colav.domains import Domain, DomainPair, DomainShape
 from vesselmpc.colav.track import TargetTrack
 from vesselmpc.control.ocp import N_TARGET_FIELDS, OcpDescription, TargetField
-from vesselmpc.conventions import StateIndex, velocity_ned, wrap_angle
+from vesselmpc.conventions import FloatArray, StateIndex, velocity_ned, wrap_angle
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.selection import Candidate, select_slots
@@ -37,8 +36,6 @@ from vesselmpc.planning.target_motion import (
     predict_course,
     predict_manoeuvre,
 )
-
-FloatArray = NDArray[np.float64]
 
 SITUATION_CODES: dict[Situation, int] = {s: i for i, s in enumerate(Situation)}
 SITUATION_LABELS: list[str] = [s.value for s in Situation]

@@ -12,11 +12,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
-import numpy as np
-from numpy.typing import NDArray
-
 from vesselmpc.colav.colregs import ColregsConfig
 from vesselmpc.colav.domains import Domain
+from vesselmpc.conventions import FloatArray
 from vesselmpc.guidance import WaypointReference
 from vesselmpc.guidance.base import Reference
 from vesselmpc.models.parameters import VesselSpec
@@ -28,8 +26,6 @@ from vesselmpc.scenario import schema
 from vesselmpc.scenario.chart import scenario_field
 from vesselmpc.scenario.collision import PlannerConfig
 from vesselmpc.scenario.ships import WaypointsReference
-
-FloatArray = NDArray[np.float64]
 
 
 class _TargetData(Protocol):

@@ -17,9 +17,8 @@ import numpy as np
 import pymap3d
 from matplotlib.axes import Axes
 from matplotlib.ticker import FormatStrFormatter
-from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
+from vesselmpc.conventions import FloatArray
 
 
 def _finite(values: Any) -> FloatArray:

@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.control.acados_env import acados_template
 from vesselmpc.control.backends import acados_codegen
@@ -28,9 +27,8 @@ from vesselmpc.control.backends.cache import build_lock, cache_root
 from vesselmpc.control.ocp import OcpDescription
 from vesselmpc.control.problem import ConstraintRows
 from vesselmpc.control.result import SolveResult
+from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import ConfigError, DimensionError, SolverError, SolverUnavailableError
-
-FloatArray = NDArray[np.float64]
 
 # Bump when the generated code or the way the OCP is handed to acados changes.
 GENERATOR_VERSION = "3"

@@ -20,14 +20,13 @@ from abc import ABC, abstractmethod
 from typing import Any, ClassVar
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from vesselmpc.control.ocp import OcpDescription
 from vesselmpc.control.problem import SymbolicOcp
 from vesselmpc.control.result import SolveResult
+from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import DimensionError
-
-FloatArray = NDArray[np.float64]
 
 
 def check_array(name: str, value: ArrayLike, shape: tuple[int, ...]) -> FloatArray:

@@ -14,13 +14,11 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.control.backends.base import BackendBase
 from vesselmpc.control.ocp import OcpDescription
 from vesselmpc.control.result import SolveResult
-
-FloatArray = NDArray[np.float64]
+from vesselmpc.conventions import FloatArray
 
 
 class IpoptBackend(BackendBase):
