@@ -6,7 +6,8 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.vesselmpc-installed
 JOBS   ?= 2
 
-.PHONY: setup test test-fast lint typecheck unit unit-fast demo bench clean check-stack
+.PHONY: setup test test-all test-fast lint typecheck unit unit-slow unit-all demo bench clean \
+        check-stack
 
 setup: $(STAMP)
 
@@ -31,16 +32,25 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(PY) -m mypy
 
+# the fast suite: everything but the long closed-loop runs (marker `slow`)
 unit: $(STAMP)
-	$(PY) -m pytest -n $(JOBS) -q
-
-# everything but the closed-loop scenario runs (marker `slow`): a few minutes less
-unit-fast: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) -q -m "not slow"
+
+# the long closed-loop runs only (marker `slow`); pytest's "no tests ran" (5) is a failure
+unit-slow: $(STAMP)
+	$(PY) -m pytest -n $(JOBS) -q -m slow
+
+# every test in one pytest run
+unit-all: $(STAMP)
+	$(PY) -m pytest -n $(JOBS) -q
 
 test: lint typecheck unit
 
-test-fast: lint typecheck unit-fast
+# everything: `make test`, then the slow part (each test runs once)
+test-all: test unit-slow
+
+# the old name of `make test`
+test-fast: test
 
 demo: $(STAMP)
 	$(PY) -m vesselmpc demo --out out

@@ -1,10 +1,10 @@
 """Shared test configuration.
 
 Every test runs in its own temporary directory. Markers (declared in pyproject.toml):
-``slow`` for closed-loop scenario runs (deselect with ``-m "not slow"``, ``make
-test-fast``) and ``acados`` for tests that build an acados solver; those are skipped,
-with the reason, where the acados stack (library, template renderer, C compiler) is
-not usable.
+``slow`` for the long closed-loop scenario runs (``make test`` deselects them with
+``-m "not slow"``; ``make test-all`` runs them after it) and ``acados`` for tests that
+build an acados solver; those are skipped, with the reason, where the acados stack
+(library, template renderer, C compiler) is not usable.
 """
 
 from __future__ import annotations
