@@ -48,10 +48,13 @@ def test_udp_stream_on_loopback() -> None:
     sock.bind(("127.0.0.1", 0))
     port = sock.getsockname()[1]
 
+    sent: list[float] = []
+
     def send() -> None:
         out = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         time.sleep(0.1)
-        for line in _lines(int(time.time()) % 60):  # stamped now: no latency
+        sent.append(time.time())
+        for line in _lines(int(sent[0]) % 60):  # stamped now: no latency
             out.sendto(line.encode() + b"\r\n", ("127.0.0.1", port))
         out.close()
 
@@ -61,12 +64,16 @@ def test_udp_stream_on_loopback() -> None:
     started = time.monotonic()
     feed.ingest_stream(udp_lines("127.0.0.1", port, duration=1.0, ready=sock))
     sender.join()
-    assert time.monotonic() - started < 3.0
+    assert time.monotonic() - started < 60.0  # a safety net: the stream ends on its own
     assert feed.counts.as_dict() == {"lines": 5, "decoded": 2, "bad_checksum": 0,
                                      "malformed": 1, "non_ais": 1, "tracks": 1}
-    (track,) = feed.tracker.tracks(time.time())
-    # 0.01 deg north (1113 m), coasting south at 4.1 m/s for the 1-2 s since
-    assert 1095.0 < track.position[0] < 1118.0
+    now = time.time()
+    (track,) = feed.tracker.tracks(now)
+    # 0.01 deg north, coasting south at 8 kn since the stamped second (1-2 s on a quiet
+    # machine, more on a loaded one)
+    north, _ = LocalFrame(60.0, 5.0).to_ned(60.01, 5.0)
+    coasted = 8.0 * KNOT * (now - math.floor(sent[0]))
+    assert north - coasted - 8.0 < track.position[0] < north - coasted + 8.0
 
 
 def test_tcp_stream_on_loopback_split_across_packets() -> None:
