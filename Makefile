@@ -5,6 +5,8 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.vesselmpc-installed
 JOBS   ?= 2
+# loadgroup: the tests of one `xdist_group` run on one worker (they share closed-loop runs)
+PYTEST := $(PY) -m pytest -n $(JOBS) --dist loadgroup -q
 
 .PHONY: setup test test-all test-fast lint typecheck unit unit-slow unit-all demo bench clean \
         check-stack
@@ -34,15 +36,15 @@ typecheck: $(STAMP)
 
 # the fast suite: everything but the long closed-loop runs (marker `slow`)
 unit: $(STAMP)
-	$(PY) -m pytest -n $(JOBS) -q -m "not slow"
+	$(PYTEST) -m "not slow"
 
 # the long closed-loop runs only (marker `slow`); pytest's "no tests ran" (5) is a failure
 unit-slow: $(STAMP)
-	$(PY) -m pytest -n $(JOBS) -q -m slow
+	$(PYTEST) -m slow
 
 # every test in one pytest run
 unit-all: $(STAMP)
-	$(PY) -m pytest -n $(JOBS) -q
+	$(PYTEST)
 
 test: lint typecheck unit
 

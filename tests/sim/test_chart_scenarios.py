@@ -1,6 +1,7 @@
 """The shipped chart scenarios in closed loop (acados): no grounding on the 0.1 s grid,
 no domain violation, no failed solve; the island blocks the starboard alteration."""
 
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -13,10 +14,14 @@ from vesselmpc.paths import resolve_scenario
 from vesselmpc.scenario.loader import load_scenario
 from vesselmpc.sim.runner import run_scenario
 
-pytestmark = [pytest.mark.slow, pytest.mark.acados]
+# one worker runs the module, so each shipped scenario runs once for all its tests
+pytestmark = [pytest.mark.slow, pytest.mark.acados, pytest.mark.xdist_group("chart_scenarios")]
 
 
+@cache
 def run(name: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The summary and the planner's log of shipped scenario ``name`` (run once; read
+    only)."""
     record = run_scenario(load_scenario(resolve_scenario(name)))
     return run_summary(record), record.planner
 

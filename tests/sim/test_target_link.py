@@ -3,6 +3,8 @@ decoded, tracked AIS reports; at 0 s latency the outcome is that of direct targe
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 
@@ -77,18 +79,36 @@ def test_link_section_is_validated_with_its_field() -> None:
 AS_SHIPPED = ["headon_circle", "crossing_circle", "overtaking_circle", "headon_ellipse",
               "overtaking_ellipse"]
 
+# Each comparison runs past the last closest approach (the shipped CPAs: head-on 800 s,
+# crossing 1011 s, overtaking 339 s, multi_target's last 1573 s) and stops there, not
+# at the shipped end (1800 s, 2300 s): direct and via AIS, the same span.
+DURATION_S = {"headon_circle": 1100.0, "crossing_circle": 1300.0, "overtaking_circle": 650.0,
+              "headon_ellipse": 1100.0, "overtaking_ellipse": 650.0, "crossing_ellipse": 1300.0,
+              "multi_target": 1900.0, "chart_narrow_channel": 600.0}
+PAST_CPA_S = 200.0  # the run goes on at least this long after every target's CPA
+
 
 def _summary(name: str, *overrides: str) -> dict:  # type: ignore[type-arg]
     return run_summary(run_scenario(load_scenario(resolve_scenario(name), list(overrides))))
+
+
+def _short(name: str) -> str:
+    return f"scenario.duration={DURATION_S[name]}"
+
+
+def _assert_past_every_cpa(name: str, summary: dict[str, Any]) -> None:
+    for target in summary["targets"]:
+        assert target["t_cpa_s"] <= DURATION_S[name] - PAST_CPA_S, (name, target["t_cpa_s"])
 
 
 @pytest.mark.slow
 @pytest.mark.acados
 @pytest.mark.parametrize("name", AS_SHIPPED)
 def test_zero_latency_ais_gives_the_direct_outcome(name: str) -> None:
-    direct = _summary(name)
+    direct = _summary(name, _short(name))
+    _assert_past_every_cpa(name, direct)
     record = run_scenario(load_scenario(resolve_scenario(name),
-                                        ["target_link.enabled=true"]))
+                                        [_short(name), "target_link.enabled=true"]))
     via_ais = run_summary(record)
     assert via_ais["collision"] is False and via_ais["domain_violations"] == 0
     for a, b in zip(direct["targets"], via_ais["targets"], strict=True):
@@ -117,8 +137,9 @@ def test_zero_latency_ais_gives_the_direct_outcome_in_planned_mode(
     # default, multi_target's own) decides on the tracks and repeats the outcome; in
     # the narrows too, where a one-step plan for the shore once parted the runs by
     # metres (the planner's land hysteresis, docs/ais.md).
-    direct = _summary(name, *overrides)
-    via_ais = _summary(name, *overrides, "target_link.enabled=true")
+    direct = _summary(name, *overrides, _short(name))
+    _assert_past_every_cpa(name, direct)
+    via_ais = _summary(name, *overrides, _short(name), "target_link.enabled=true")
     for summary in (direct, via_ais):
         assert summary["collision"] is False and summary["domain_violations"] == 0
     for a, b in zip(direct["targets"], via_ais["targets"], strict=True):
