@@ -241,7 +241,7 @@ def test_shipped_robustness_campaigns_differ_only_in_the_tightening() -> None:
     on = load_campaign_spec("robust_200")
     off = load_campaign_spec("robust_200_nominal")
     assert on.campaign.runs == off.campaign.runs == 200
-    a, b = on.generate()[:3], off.generate()[:3]
+    a, b = on.generate(0, 3), off.generate(0, 3)  # the first three runs of each
     for x, y in zip(a, b, strict=True):
         assert x.scenario.collision is not None and y.scenario.collision is not None
         assert x.scenario.collision.robust.enabled and not y.scenario.collision.robust.enabled
