@@ -10,10 +10,20 @@ build an acados solver; those are skipped, with the reason, where the acados sta
 from __future__ import annotations
 
 import shutil
+import signal
 from functools import cache
 from pathlib import Path
 
 import pytest
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Ctrl-C raises ``KeyboardInterrupt`` in the test processes as in an interactive
+    Python, however the suite was started: a shell starts a background job with SIGINT
+    ignored, Python keeps it ignored, and the interrupt tests would then depend on how
+    ``make test`` was launched (the processes they start inherit the setting too)."""
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(autouse=True)
