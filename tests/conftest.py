@@ -1,19 +1,29 @@
 """Shared test configuration.
 
 Every test runs in its own temporary directory. Markers (declared in pyproject.toml):
-``slow`` for closed-loop scenario runs (deselect with ``-m "not slow"``, ``make
-test-fast``) and ``acados`` for tests that build an acados solver; those are skipped,
-with the reason, where the acados stack (library, template renderer, C compiler) is
-not usable.
+``slow`` for the long closed-loop scenario runs (``make test`` deselects them with
+``-m "not slow"``; ``make test-all`` runs them after it) and ``acados`` for tests that
+build an acados solver; those are skipped, with the reason, where the acados stack
+(library, template renderer, C compiler) is not usable.
 """
 
 from __future__ import annotations
 
 import shutil
+import signal
 from functools import cache
 from pathlib import Path
 
 import pytest
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Ctrl-C raises ``KeyboardInterrupt`` in the test processes as in an interactive
+    Python, however the suite was started: a shell starts a background job with SIGINT
+    ignored, Python keeps it ignored, and the interrupt tests would then depend on how
+    ``make test`` was launched (the processes they start inherit the setting too)."""
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(autouse=True)
