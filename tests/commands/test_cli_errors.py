@@ -445,20 +445,22 @@ def test_ctrl_c_at_any_time_exits_130_at_once_and_leaves_nothing(
 
 @pytest.mark.slow
 @pytest.mark.acados
+@pytest.mark.parametrize("stage", ["render", "compile"])
 def test_ctrl_c_in_a_solver_build_stops_the_compiler_and_the_next_run_builds(
-        tmp_path: Path) -> None:
-    """Interrupted while its compiler runs (an empty solver cache), the command exits
-    130 and takes the compiler with it; the half-built solver does not stop the next
-    run, which builds it again and finishes."""
+        tmp_path: Path, stage: str) -> None:
+    """Interrupted while acados renders the solver's code or its compiler runs (an
+    empty solver cache), the command exits 130 and takes its children with it (acados
+    renders with ``os.system``, which hid the interrupt: exit 2, "build failed"); the
+    half-built solver does not stop the next run, which builds it again and finishes."""
     env = {**os.environ, "VESSELMPC_CACHE": str(tmp_path / "cache")}
     out = tmp_path / "res"
     proc = _run_command(out, env)
+    names = {"render": ("t_renderer",), "compile": ("cc1", "cc", "gcc", "make")}[stage]
 
-    def compiling() -> bool:
-        return proc.poll() is not None or any(
-            p.name() in ("cc1", "cc", "gcc", "make") for p in _session(proc.pid))
+    def building() -> bool:
+        return proc.poll() is not None or any(p.name() in names for p in _session(proc.pid))
 
-    _wait_for(compiling, "the solver build")
+    _wait_for(building, f"the solver build ({stage})")
     stderr = _interrupt(proc)
     assert "Traceback" not in stderr, stderr
     _assert_interrupted(proc, stderr, out)

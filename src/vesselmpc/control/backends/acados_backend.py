@@ -14,7 +14,10 @@ import hashlib
 import io
 import json
 import math
+import os
+import subprocess
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -247,7 +250,7 @@ class AcadosBackend(BackendBase):
                 (code_dir / "vesselmpc_update.c").write_text(acados_codegen.source(
                     self.model_name, self._nx, self._nu, self._np, self._ns, self._ns_e))
             try:
-                with contextlib.redirect_stdout(io.StringIO()):
+                with contextlib.redirect_stdout(io.StringIO()), _interruptible_system():
                     solver = at.AcadosOcpSolver(ocp, json_file=str(json_file), build=not built,
                                                 generate=not built, verbose=False)
             except (OSError, RuntimeError, Exception) as exc:
@@ -359,3 +362,28 @@ class AcadosBackend(BackendBase):
         result.qp_failures = int(status == QP_FAILURE)
         self._dirty = status in (1, QP_FAILURE) or not result.finite
         return result
+
+
+@contextlib.contextmanager
+def _interruptible_system() -> Iterator[None]:
+    """``os.system`` that a Ctrl-C interrupts, while acados renders its templates.
+
+    acados runs its template renderer with ``os.system``, which ignores SIGINT in the
+    calling process while it waits: a Ctrl-C then killed only the renderer, acados
+    reported a failed rendering and the run ended with a build error (exit 2) instead
+    of the interrupt (exit 130). In its place a shell child that the caller waits for
+    with :func:`subprocess.run`, so that the KeyboardInterrupt reaches the caller.
+    """
+    original = os.system
+
+    def system(command: str) -> int:
+        done = subprocess.run(command, shell=True, check=False)
+        if done.returncode < 0:  # killed by a signal, as os.system reports it
+            return -done.returncode
+        return done.returncode << 8
+
+    os.system = system  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        os.system = original
