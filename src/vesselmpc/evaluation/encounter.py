@@ -19,6 +19,8 @@ Definitions:
   length x beam rectangle.
 - ``passing_side``: the side of OWN ship on which the target is at the closest point
   of approach (relative bearing of the target from own bow: negative = port).
+- ``first_course_change``: the side of own ship's earliest first alteration over the
+  targets (:mod:`vesselmpc.evaluation.alteration`), so it always agrees with them.
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ import numpy as np
 
 from vesselmpc.colav.domains import Domain, DomainPair, DomainShape
 from vesselmpc.conventions import FloatArray, StateIndex, wrap_angle
+from vesselmpc.evaluation.alteration import earliest_side
+from vesselmpc.evaluation.route import polyline_distance
 from vesselmpc.evaluation.seamanship import seamanship_metrics
 from vesselmpc.evaluation.tracking import position_errors
 from vesselmpc.sim.recording import SimulationRecord
@@ -37,26 +41,10 @@ from vesselmpc.targets.motion import KinematicsColumn
 _POSITION = slice(StateIndex.X, StateIndex.Y + 1)
 
 
-def _polyline_distance(points: FloatArray, path: FloatArray) -> FloatArray:
-    """Distance (m) of each point ``(n, 2)`` to the polyline ``(m, 2)``."""
-    a = path[:-1]
-    seg = path[1:] - a
-    length_sq = np.maximum(np.einsum("ij,ij->i", seg, seg), 1e-12)
-    best = np.full(points.shape[0], np.inf)
-    chunk = 2048
-    for start in range(0, points.shape[0], chunk):
-        p = points[start:start + chunk, None, :]
-        s = np.clip(np.einsum("kij,ij->ki", p - a[None], seg) / length_sq, 0.0, 1.0)
-        proj = a[None] + s[..., None] * seg[None]
-        d = np.hypot(*(p - proj).transpose(2, 0, 1))
-        best[start:start + chunk] = d.min(axis=1)
-    return best
-
-
 def cross_track_deviation(record: SimulationRecord) -> FloatArray:
     """Distance (m) of own ship, on the fine grid, from the reference path."""
     path = record.x_ref[:, _POSITION]
-    return _polyline_distance(record.fine_x[:, _POSITION], path)
+    return polyline_distance(record.fine_x[:, _POSITION], path)
 
 
 def _target_metrics(record: SimulationRecord, i: int) -> dict[str, Any]:
@@ -112,24 +100,6 @@ def _ellipse_min_clearance(pair: DomainPair, own_poses: FloatArray, tgt_poses: F
     return best
 
 
-def first_course_change(record: SimulationRecord, threshold_deg: float = 3.0) -> str | None:
-    """Side of own ship's first course alteration away from the reference course, after
-    the first non-safe COLREGs label: ``"starboard"``, ``"port"`` or None."""
-    starts = [t for hist in record.situation_history.values() for t, label in hist
-              if label != "safe"]
-    if not starts:
-        return None
-    t0 = min(starts)
-    x, ref = record.x, record.x_ref
-    chi = x[:, StateIndex.PSI] + np.arctan2(x[:, StateIndex.V], x[:, StateIndex.U])
-    chi_ref = ref[:, StateIndex.PSI] + np.arctan2(ref[:, StateIndex.V], ref[:, StateIndex.U])
-    dev = np.degrees(wrap_angle(chi - chi_ref))
-    idx = np.flatnonzero((record.t >= t0) & (np.abs(dev) > threshold_deg))
-    if idx.size == 0:
-        return None
-    return "starboard" if dev[idx[0]] > 0 else "port"
-
-
 def return_time(record: SimulationRecord, after: float, tolerance: float = 1.0) -> float | None:
     """Seconds after ``after`` until the position error stays below ``tolerance`` (m)."""
     pos = position_errors(record)
@@ -158,13 +128,15 @@ def encounter_metrics(record: SimulationRecord) -> dict[str, Any]:
     if all("min_clearance_m" in t for t in per_target):
         out["min_clearance_m"] = min(t["min_clearance_m"] for t in per_target)
         out["domain_violations"] = int(sum(t["domain_violations"] for t in per_target))
-    out["first_course_change"] = first_course_change(record)
+    out["first_course_change"] = None
     # steps whose plan could not keep every domain (e.g. a target already inside)
     out["infeasible_steps"] = int(np.sum(record.constraint_slack > 1e-4))
     sea = seamanship_metrics(record)
     for item, extra in zip(per_target, sea.pop("targets", []), strict=True):
         item.update({k: v for k, v in extra.items() if k != "id"})
     out.update(sea)
+    # the side of the earliest first alteration: one measure with the targets' own
+    out["first_course_change"] = earliest_side(t.get("first_alteration") for t in per_target)
     last_cpa = max(t["t_cpa_s"] for t in per_target)
     out["return_to_reference_after_cpa_s"] = return_time(record, last_cpa)
     return out

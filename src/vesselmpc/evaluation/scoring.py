@@ -9,8 +9,14 @@ Per target (:func:`score_encounter`, on two :class:`~vesselmpc.evaluation.tracks
   one test for all: :class:`vesselmpc.colav.domains.DomainPair`);
 - minimum distance and its time (the CPA on the fine grid);
 - entry: the first sample before the CPA with a risk of collision (DCPA, TCPA and
-  range thresholds of :class:`ScoringConfig`); the situation there is classified with
-  :func:`vesselmpc.colav.classify_geometry` (the NMPC's own classifier);
+  range thresholds of :class:`ScoringConfig`);
+- the situation: the run's label of the target (``label``: the first non-safe label
+  of ``record.situation_history``, the one label the summary, the plots and the
+  report show, :mod:`vesselmpc.evaluation.labels`); for tracks that carry none (a
+  hand-built pair, a run without collision avoidance, a target the run never
+  labelled) the situation at the entry is classified from the angles with
+  :func:`vesselmpc.colav.classify_geometry`, the same classifier
+  (:mod:`vesselmpc.evaluation.encounter_features`);
 - the scores of :mod:`vesselmpc.evaluation.rules` that apply to that situation:
   head-on: range, 14, 16; overtaking: range, 13, 16; crossing give-way: range, 15,
   16; overtaken and crossing stand-on: range, 17; no risk: range only. Scores that
@@ -27,69 +33,43 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from vesselmpc.colav.colregs import Situation, classify_geometry
-from vesselmpc.colav.cpa import closest_approach
+from vesselmpc.colav.colregs import Situation
 from vesselmpc.colav.domains import Domain, DomainPair
-from vesselmpc.conventions import FloatArray, wrap_angle
-from vesselmpc.errors import ConfigError, DimensionError
+from vesselmpc.conventions import FloatArray
+from vesselmpc.errors import DimensionError
 from vesselmpc.evaluation import rules
+from vesselmpc.evaluation.crossing import crossed_ahead_within
+from vesselmpc.evaluation.encounter_features import (
+    Manoeuvre,
+    PairGeometry,
+    bearing_and_aspect,
+    classify_at,
+    domain_overlap,
+    entry_index,
+    excursion_start,
+    hull_contact,
+    manoeuvre_between,
+    passing_side_at,
+    risk_entry,
+    same_grid,
+)
+from vesselmpc.evaluation.labels import run_label
 from vesselmpc.evaluation.scoring_config import ScoringConfig
 from vesselmpc.evaluation.tracks import Track
 
-BoolArray = NDArray[np.bool_]
+__all__ = [  # the features are read from here too
+    "PENALTIES", "RULES", "EncounterScore", "Manoeuvre", "PairGeometry", "RunScore",
+    "bearing_and_aspect", "classify_at", "control_effort", "domain_overlap", "entry_index",
+    "excursion_start", "hull_contact", "manoeuvre_between", "passing_side_at",
+    "record_geometries", "risk_entry", "run_metrics", "score_encounter", "score_record",
+    "score_trajectories", "tracking_deviation",
+]
 NAN = math.nan
 
 RULES = ("range", "rule13", "rule14", "rule15", "rule16", "rule17")
 """Score names, in the order of the result columns."""
-
-
-def _table_7_1() -> DomainPair:
-    return DomainPair(Domain.circle(40.0), Domain.circle(40.0), 20.0)
-
-
-@dataclass(frozen=True)
-class PairGeometry:
-    """Hull sizes (m) of own ship and one target, and their domains as the NMPC reads
-    them (default: Table 7.1, circles of 40 m and D_s = 20 m, R = 100 m).
-
-    The hulls are ellipses of half length and half beam.
-    """
-
-    own_length: float = 32.0
-    own_beam: float = 9.0
-    target_length: float = 32.0
-    target_beam: float = 9.0
-    domains: DomainPair = field(default_factory=_table_7_1)
-
-    def __post_init__(self) -> None:
-        for name in ("own_length", "own_beam", "target_length", "target_beam"):
-            value = getattr(self, name)
-            if not math.isfinite(value) or value <= 0.0:
-                raise ConfigError(f"geometry.{name}", f"must be positive, got {value!r}")
-
-    def hulls(self, margin: float = 0.0) -> DomainPair:
-        """The hull ellipses grown by ``margin`` (m), as a pair with no safety distance."""
-        return DomainPair(_hull(self.own_length, self.own_beam, margin),
-                          _hull(self.target_length, self.target_beam, margin))
-
-
-def _hull(length: float, beam: float, margin: float) -> Domain:
-    return Domain.ellipse(0.5 * length + margin, 0.5 * beam + margin)
-
-
-@dataclass
-class Manoeuvre:
-    """Own ship's course/speed changes between the entry and the CPA (rad, m/s)."""
-
-    onset: int | None = None
-    starboard: float = 0.0
-    port: float = 0.0
-    dominant: float = 0.0
-    initial_port: bool = False
-    speed_increase: float = 0.0
-    speed_reduction: float = 0.0
 
 
 @dataclass
@@ -137,155 +117,16 @@ PENALTIES = ("delay", "non_apparent", "non_starboard", "starboard_passing", "ahe
              "stand_on_course", "stand_on_speed", "port_turn")
 
 
-# -- geometry on the fine grid ---------------------------------------------------------
-def _same_grid(own: Track, target: Track) -> None:
-    if own.size != target.size or not np.allclose(own.t, target.t):
-        raise DimensionError("target.t", "own and target tracks must share the time grid")
-
-
-def _poses(track: Track) -> FloatArray:
-    return np.stack([track.north, track.east, track.heading], axis=-1)
-
-
-def hull_contact(own: Track, target: Track, geometry: PairGeometry,
-                 margin: float = 0.0) -> BoolArray:
-    """Samples where the hulls (ellipses of half length/beam, + margin) overlap."""
-    _same_grid(own, target)
-    return geometry.hulls(margin).violated(_poses(own), _poses(target))
-
-
-def domain_overlap(own: Track, target: Track, geometry: PairGeometry) -> BoolArray:
-    """Samples where the ship domains overlap (see the module docstring)."""
-    _same_grid(own, target)
-    return geometry.domains.violated(_poses(own), _poses(target))
-
-
-# -- encounter features ----------------------------------------------------------------
-def entry_index(own: Track, target: Track, cpa_index: int, cfg: ScoringConfig) -> int | None:
-    """First sample at or before the CPA with a risk of collision (None: never)."""
-    p_o = np.stack([own.north, own.east], axis=-1)
-    p_t = np.stack([target.north, target.east], axis=-1)
-    v_o = np.stack([own.v_north, own.v_east], axis=-1)
-    v_t = np.stack([target.v_north, target.v_east], axis=-1)
-    cpa = closest_approach(p_o[:cpa_index + 1], v_o[:cpa_index + 1], p_t[:cpa_index + 1],
-                           v_t[:cpa_index + 1])
-    risk = ((cpa.dcpa < cfg.entry_dcpa) & (cpa.tcpa > 0.0) & (cpa.tcpa < cfg.entry_tcpa)
-            & (cpa.range < cfg.entry_range))
-    hits = np.flatnonzero(risk)
-    return int(hits[0]) if hits.size else None
-
-
-def bearing_and_aspect(own: Track, target: Track, i: int) -> tuple[float, float]:
-    """Relative bearing of the target from own bow and aspect of own ship from the
-    target's bow at sample ``i`` (rad, positive to starboard)."""
-    dn, de = target.north[i] - own.north[i], target.east[i] - own.east[i]
-    true_bearing = math.atan2(de, dn)
-    beta = wrap_angle(true_bearing - float(own.heading[i]))
-    alpha = wrap_angle(true_bearing + math.pi - float(target.heading[i]))
-    return beta, alpha
-
-
-def classify_at(own: Track, target: Track, i: int, cfg: ScoringConfig,
-                reference: int | None = None) -> Situation:
-    """The COLREGs situation at sample ``i`` from the angles (risk assumed).
-
-    ``reference``: the sample whose own heading and course stand for own ship's
-    (the start of a manoeuvre already under way at ``i``: the situation is that of
-    the ships on their courses, not of own ship's alteration for another vessel).
-    """
-    k = i if reference is None else reference
-    beta, alpha = bearing_and_aspect(own, target, i)
-    beta = wrap_angle(beta + float(own.heading[i]) - float(own.heading[k]))
-    dcourse = wrap_angle(float(target.course[i]) - float(own.course[k]))
-    return classify_geometry(beta, alpha, dcourse, cfg.colregs())
-
-
-def manoeuvre_between(own: Track, start: int, stop: int, cfg: ScoringConfig) -> Manoeuvre:
-    """Course and speed changes of own ship from sample ``start`` to ``stop`` (inclusive)."""
-    stop = max(stop, start)
-    chi = own.course_over_ground(cfg.course_min_speed)[start:stop + 1]
-    speed = own.speed[start:stop + 1]
-    dchi = wrap_angle(chi - chi[0])
-    dspeed = speed - speed[0]
-    md_chi, md_u = cfg.course_change_detectable_rad, cfg.speed_change_detectable
-    moved = np.flatnonzero((np.abs(dchi) > md_chi) | (np.abs(dspeed) > md_u))
-    port_hits = np.flatnonzero(dchi < -cfg.port_turn_rad)
-    stbd_hits = np.flatnonzero(dchi > md_chi)
-    initial_port = bool(port_hits.size and (not stbd_hits.size or port_hits[0] < stbd_hits[0]))
-    dominant = float(dchi[int(np.argmax(np.abs(dchi)))])
-    return Manoeuvre(onset=int(start + moved[0]) if moved.size else None,
-                     starboard=max(0.0, float(dchi.max())), port=max(0.0, float(-dchi.min())),
-                     dominant=dominant, initial_port=initial_port,
-                     speed_increase=max(0.0, float(dspeed.max())),
-                     speed_reduction=max(0.0, float(-dspeed.min())))
-
-
-def crossed_ahead(own: Track, target: Track, start: int, max_distance: float) -> bool:
-    """Own ship crossed the target's track line ahead of it, at most ``max_distance`` (m)
-    ahead, at some sample from ``start`` on."""
-    dn = own.north[start:] - target.north[start:]
-    de = own.east[start:] - target.east[start:]
-    c, s = np.cos(target.heading[start:]), np.sin(target.heading[start:])
-    along = c * dn + s * de
-    lateral = -s * dn + c * de
-    flips = np.flatnonzero(np.sign(lateral[:-1]) * np.sign(lateral[1:]) < 0)
-    return bool(np.any((along[flips] > 0.0) & (along[flips] <= max_distance)))
-
-
-def passing_side_at(own: Track, target: Track, i: int) -> str:
-    """Side of own ship on which the target is at sample ``i``."""
-    beta, _ = bearing_and_aspect(own, target, i)
-    if abs(beta) < 1e-9 or abs(abs(beta) - math.pi) < 1e-9:
-        return "none"
-    return "starboard" if beta > 0.0 else "port"
-
-
-# -- one encounter -----------------------------------------------------------------------
-def excursion_start(own: Track, baseline: int, at: int, cfg: ScoringConfig) -> int:
-    """Start of the course excursion under way at sample ``at``, measured from own
-    course at ``baseline`` (``at`` itself when own ship is on that course then).
-
-    In multi-target traffic own ship may already have altered for another target when
-    this one becomes a risk; its manoeuvre for this target then started with that
-    alteration, and the return towards the route is not its first alteration. The
-    excursion is under way also when own ship is back on the baseline course but
-    still off the baseline track by more than ``cfg.excursion_offset`` (a parallel
-    track after the alteration, before the return): it started with the first
-    course change after the baseline.
-    """
-    if baseline >= at:
-        return at
-    chi = own.course_over_ground(cfg.course_min_speed)[baseline:at + 1]
-    dchi = np.abs(wrap_angle(chi - chi[0]))
-    detectable = cfg.course_change_detectable_rad
-    if dchi[-1] <= detectable:
-        dn = own.north[at] - own.north[baseline]
-        de = own.east[at] - own.east[baseline]
-        lateral = -math.sin(chi[0]) * dn + math.cos(chi[0]) * de
-        turned = np.flatnonzero(dchi > detectable)
-        if abs(lateral) <= cfg.excursion_offset or not turned.size:
-            return at
-        j = int(turned[0])
-    else:
-        inside = np.flatnonzero(dchi <= detectable)
-        j = int(inside[-1]) if inside.size else 0
-    while j > 0 and dchi[j - 1] < dchi[j]:  # back to where the turn began
-        j -= 1
-    return baseline + j
-
-
-def risk_entry(own: Track, target: Track, cfg: ScoringConfig) -> int | None:
-    """The entry sample of a target (see :func:`entry_index`), from its own CPA."""
-    _same_grid(own, target)
-    rng = np.hypot(target.north - own.north, target.east - own.east)
-    return entry_index(own, target, int(np.argmin(rng)), cfg)
-
-
 def score_encounter(own: Track, target: Track, geometry: PairGeometry | None = None,
                     config: ScoringConfig | None = None, target_id: str = "target",
                     baseline: int | None = None,
-                    give_way_spans: list[tuple[float, float]] | None = None) -> EncounterScore:
+                    give_way_spans: list[tuple[float, float]] | None = None,
+                    label: str | None = None) -> EncounterScore:
     """Score own ship's behaviour towards one target (see the module docstring).
+
+    ``label``: the run's situation label of this target (a
+    :class:`~vesselmpc.colav.colregs.Situation` value), the situation scored when
+    there is a risk entry; None: classified from the angles at the entry.
 
     ``baseline``: a sample at which own ship was on its route before any encounter
     (the earliest entry over all targets of the run); when a manoeuvre is already
@@ -307,7 +148,7 @@ def score_encounter(own: Track, target: Track, geometry: PairGeometry | None = N
     """
     cfg = config or ScoringConfig()
     geo = geometry or PairGeometry()
-    _same_grid(own, target)
+    same_grid(own, target)
     rng = np.hypot(target.north - own.north, target.east - own.east)
     i_cpa = int(np.argmin(rng))
     r_cpa = float(rng[i_cpa])
@@ -330,7 +171,8 @@ def score_encounter(own: Track, target: Track, geometry: PairGeometry | None = N
     # classified on own course before it, and a give-way manoeuvre measured from it
     under_way = i_entry if baseline is None else excursion_start(
         own, min(baseline, i_entry), i_entry, cfg)
-    situation = classify_at(own, target, i_entry, cfg, under_way)
+    situation = (classify_at(own, target, i_entry, cfg, under_way) if label is None
+                 else Situation(label))
     out.entered, out.entry_time, out.situation = True, float(own.t[i_entry]), situation.value
     start = under_way if situation.give_way else i_entry
     m = manoeuvre_between(own, start, i_cpa, cfg)
@@ -363,13 +205,21 @@ def _score_give_way(out: EncounterScore, own: Track, target: Track, rng: FloatAr
         out.scores["rule14"] = rules.rule14_score(p_nsb, p_delay, p_sts, p_na_chi, cfg)
         out.penalties.update(non_starboard=p_nsb, starboard_passing=p_sts)
     elif situation is Situation.OVERTAKING:
-        ahead = float(crossed_ahead(own, target, i_entry, cfg.ahead13_distance))
+        ahead = float(_crossed_ahead(own, target, i_entry, cfg.ahead13_distance))
         out.scores["rule13"] = rules.rule13_score(s16, ahead, cfg)
         out.penalties["ahead"] = ahead
     else:
-        ahead = float(crossed_ahead(own, target, i_entry, cfg.ahead15_distance))
+        ahead = float(_crossed_ahead(own, target, i_entry, cfg.ahead15_distance))
         out.scores["rule15"] = rules.rule15_score(s16, ahead, cfg)
         out.penalties["ahead"] = ahead
+
+
+def _crossed_ahead(own: Track, target: Track, start: int, max_distance: float) -> bool:
+    """Own ship crossed the target's heading line at most ``max_distance`` (m) ahead of
+    it from sample ``start`` on (:mod:`vesselmpc.evaluation.crossing`)."""
+    return crossed_ahead_within(np.stack([own.north, own.east], axis=-1),
+                                np.stack([target.north, target.east], axis=-1),
+                                target.heading, start, max_distance)
 
 
 def _score_stand_on(out: EncounterScore, own: Track, rng: FloatArray, i_entry: int,
@@ -462,19 +312,24 @@ def run_metrics(targets: list[EncounterScore]) -> dict[str, Any]:
 
 def score_trajectories(t: ArrayLike, own_states: ArrayLike, targets: ArrayLike,
                        geometries: list[PairGeometry], config: ScoringConfig | None = None,
-                       target_ids: list[str] | None = None) -> list[EncounterScore]:
-    """Score plain arrays: own states ``(n, 6)``, targets ``(m, n, 5)`` (recording layout)."""
+                       target_ids: list[str] | None = None,
+                       labels: list[str | None] | None = None) -> list[EncounterScore]:
+    """Score plain arrays: own states ``(n, 6)``, targets ``(m, n, 5)`` (recording layout);
+    ``labels``: the run's label per target (None: classified, see the module docstring)."""
     own = Track.from_states(t, own_states)
     tk = np.asarray(targets, dtype=float).reshape(-1, own.size, 5)
     if len(geometries) != tk.shape[0]:
         raise DimensionError("geometries", f"expected {tk.shape[0]}, got {len(geometries)}")
     ids = target_ids or [f"T{i + 1}" for i in range(tk.shape[0])]
+    given: list[str | None] = list(labels) if labels is not None else [None] * len(ids)
+    if len(given) != tk.shape[0]:
+        raise DimensionError("labels", f"expected {tk.shape[0]}, got {len(given)}")
     cfg = config or ScoringConfig()
     tracks = [Track.from_kinematics(t, tk[i]) for i in range(tk.shape[0])]
     entries = [e for e in (risk_entry(own, tr, cfg) for tr in tracks) if e is not None]
     baseline = min(entries) if entries else None
-    scores = [score_encounter(own, tracks[i], geometries[i], cfg, ids[i], baseline)
-              for i in range(tk.shape[0])]
+    scores = [score_encounter(own, tracks[i], geometries[i], cfg, ids[i], baseline,
+                              label=given[i]) for i in range(tk.shape[0])]
     # own ship manoeuvres lawfully for a target from the entry of a give-way one, and
     # from the release of a stand-on one (rule 17(a)(ii)/(b)), to its CPA
     lawful = {i: ((sc.entry_time if Situation(sc.situation).give_way else sc.action_time),
@@ -483,7 +338,7 @@ def score_trajectories(t: ArrayLike, own_states: ArrayLike, targets: ArrayLike,
         others = [span for j, span in lawful.items() if j != i]
         if sc.entered and not Situation(sc.situation).give_way and others:
             scores[i] = score_encounter(own, tracks[i], geometries[i], cfg, ids[i], baseline,
-                                        others)
+                                        others, given[i])
     return scores
 
 
@@ -509,9 +364,11 @@ def record_geometries(record: Any, config: ScoringConfig | None = None) -> list[
 def score_record(record: Any, config: ScoringConfig | None = None) -> RunScore:
     """Score a :class:`~vesselmpc.sim.recording.SimulationRecord`."""
     cfg = config or ScoringConfig()
+    history = getattr(record, "situation_history", None) or {}
     targets = score_trajectories(record.fine_t, record.fine_x, record.targets_fine,
                                  record_geometries(record, cfg), cfg,
-                                 [tg.id for tg in record.targets])
+                                 [tg.id for tg in record.targets],
+                                 [run_label(history.get(tg.id, [])) for tg in record.targets])
     metrics = run_metrics(targets)
     metrics.update(tracking_deviation(record.x, record.x_ref))
     metrics.update(control_effort(record.fine_tau, record.limits))

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from vesselmpc.evaluation.alteration import earliest
 from vesselmpc.evaluation.encounter import encounter_metrics
 from vesselmpc.evaluation.tracking import tracking_metrics
 from vesselmpc.sim.recording import SimulationRecord
@@ -45,7 +46,6 @@ def seamanship_columns(record: SimulationRecord) -> tuple[dict[str, Any],
     run["back_on_route_after_last_cpa_s"] = _num(enc.get("back_on_route_after_last_cpa_s"))
     run["last_cpa_s"] = _num(enc.get("last_cpa_s"))
     targets: dict[str, dict[str, Any]] = {}
-    first: dict[str, Any] | None = None
     for item in enc.get("targets", []):
         fa = item.get("first_alteration")
         row: dict[str, Any] = {
@@ -56,9 +56,9 @@ def seamanship_columns(record: SimulationRecord) -> tuple[dict[str, Any],
         for key in ("t_s", "range_m", "tcpa_s", "size_deg"):
             row[f"first_alteration_{key}"] = _NAN if fa is None else float(fa[key])
         row["first_alteration_side"] = None if fa is None else fa["side"]
-        if fa is not None and (first is None or fa["t_s"] < first["t_s"]):
-            first = fa
         targets[str(item["id"])] = row
+    # the run's first alteration: the summary's first_course_change, one measure
+    first = earliest(item.get("first_alteration") for item in enc.get("targets", []))
     run["first_alteration_side"] = None if first is None else first["side"]
     run["first_alteration_t_s"] = _NAN if first is None else float(first["t_s"])
     return run, targets

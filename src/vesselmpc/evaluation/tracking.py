@@ -7,7 +7,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray, wrap_angle
+from vesselmpc.conventions import FloatArray, StateIndex, wrap_angle
+from vesselmpc.evaluation.route import planned, route_distance
 from vesselmpc.sim.recording import SimulationRecord
 
 ENVELOPE_TOLERANCE = 0.02
@@ -58,8 +59,13 @@ def tracking_metrics(record: SimulationRecord) -> dict[str, Any]:
 
     ``integral_tracking_error`` is the source's index ``∫ ||x - x_ref|| dt`` evaluated as
     ``sum_k ||e_k|| Ts`` over the control steps (heading difference wrapped).
-    ``steady_state_position_error_m`` is the mean position error over the last 20 %
-    of the run; ``steady_state_sideslip_deg`` the mean sideslip angle there. Timing
+    ``steady_state_timetable_error_m`` is the mean position error against the
+    reference timetable over the last 20 % of the run. ``steady_state_position_error_m``
+    is that same figure in the source's tracking mode; in planned mode, where the ship
+    leaves the reference timetable for good once it has given way, it is the mean
+    cross-track distance from the planner's route there
+    (:func:`vesselmpc.evaluation.route.route_distance`).
+    ``steady_state_sideslip_deg`` is the mean sideslip angle there. Timing
     statistics leave out the first step (cold start with warm-up iterations, given as
     ``first_step_ms``).
     """
@@ -74,11 +80,15 @@ def tracking_metrics(record: SimulationRecord) -> dict[str, Any]:
     chi_ref = ref_tail[:, 2] + np.arctan2(ref_tail[:, 4], ref_tail[:, 3])
     course_err = np.degrees(np.abs(wrap_angle(chi - chi_ref)))
     heading_err = np.degrees(np.abs(wrap_angle(x_tail[:, 2] - ref_tail[:, 2])))
+    timetable = float(np.mean(pos[tail]))
+    steady = (float(np.mean(route_distance(record, x_tail[:, StateIndex.X:StateIndex.Y + 1])))
+              if planned(record) else timetable)
     return {
         "steps": k,
         "integral_tracking_error": float(np.sum(np.linalg.norm(err, axis=1)) * record.sample_time),
         "final_position_error_m": float(pos[-1]),
-        "steady_state_position_error_m": float(np.mean(pos[tail])),
+        "steady_state_position_error_m": steady,
+        "steady_state_timetable_error_m": timetable,
         "max_position_error_m": float(np.max(pos)),
         "steady_state_sideslip_deg": float(np.mean(sideslip)),
         "steady_state_course_error_deg": float(np.mean(course_err)),

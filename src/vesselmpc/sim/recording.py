@@ -11,7 +11,11 @@ Control grid (one row per NMPC step, ``K`` steps):
     ``fallback`` (K,) bool, ``bound_violation`` (K,), ``constraint_slack`` (K,) largest
     slack of a hard constraint in the plan (a domain the plan cannot keep),
     ``predicted_x`` (K, N+1, 6),
-    ``predicted_u`` (K, N, 2), ``situation`` (K, n_targets) label codes,
+    ``predicted_u`` (K, N, 2), ``situation`` (K, n_targets) codes of the run's
+    COLREGs labels (``situation_history``: the planner's in planned mode, the NMPC's
+    in tracking mode; see :func:`label_codes`), ``nmpc_situation`` (K, n_targets) codes
+    of the NMPC's own internal classifier (its side constraints; the same as
+    ``situation`` in tracking mode),
     ``side_active`` (K, n_targets) bool, ``rescued`` (K,) bool plan from the rescue
     solver, ``last_resort`` (K,) bool safe action applied (fallback plan used up, or
     boxed in), ``boxed_in`` (K,) bool safe action because no safe plan existed,
@@ -38,9 +42,11 @@ from typing import Any
 
 import numpy as np
 
+from vesselmpc.colav.colregs import Situation
 from vesselmpc.colav.domains import Domain, DomainPair
 from vesselmpc.conventions import BoolArray, FloatArray, IntArray
 from vesselmpc.json_output import finite
+from vesselmpc.planning.slots import SITUATION_CODES
 
 ARRAY_FIELDS = (
     "t", "x", "x_ref", "tau", "b_hat", "b_true", "solve_time", "step_time", "status",
@@ -52,6 +58,26 @@ ARRAY_FIELDS = (
 OPTIONAL_ARRAY_FIELDS = {"rescued": np.bool_, "last_resort": np.bool_,
                          "envelope_violation": np.float64, "boxed_in": np.bool_,
                          "qp_failures": np.int64, "rescue_timeout": np.bool_}
+# (K, n_targets) codes added later: records written before them take ``situation``
+_LABEL_ARRAYS = ("nmpc_situation",)
+
+
+def label_codes(histories: dict[str, list[tuple[float, str]]], target_ids: list[str],
+                t: FloatArray) -> IntArray:
+    """``(len(t), n_targets)`` codes (:data:`SITUATION_CODES`) of the label each target
+    held at each time (s): its last change at or before it; safe (0) before the
+    first and for a target without a history."""
+    times = np.asarray(t, dtype=float)
+    out = np.zeros((times.size, len(target_ids)), dtype=np.int64)
+    for j, tid in enumerate(target_ids):
+        hist = sorted(histories.get(tid, []))
+        if not hist:
+            continue
+        starts = np.array([float(h[0]) for h in hist])
+        codes = np.array([SITUATION_CODES[Situation(h[1])] for h in hist], dtype=np.int64)
+        k = np.searchsorted(starts, times + 1e-9, side="right") - 1
+        out[:, j] = np.where(k >= 0, codes[np.clip(k, 0, None)], 0)
+    return out
 
 
 @dataclass
@@ -126,23 +152,28 @@ class SimulationRecord:
     envelope_violation: FloatArray = field(default_factory=lambda: np.zeros(0))
     qp_failures: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     rescue_timeout: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    nmpc_situation: IntArray = field(default_factory=lambda: np.zeros((0, 0), dtype=np.int64))
 
     def __post_init__(self) -> None:
         k = len(self.t)
         for name, dtype in OPTIONAL_ARRAY_FIELDS.items():
             if len(getattr(self, name)) != k:
                 setattr(self, name, np.zeros(k, dtype=dtype))
+        if np.shape(self.nmpc_situation) != np.shape(self.situation):
+            # records written before it: the only codes they hold
+            self.nmpc_situation = np.array(self.situation, dtype=np.int64)
 
     def save(self, directory: str | Path) -> Path:
         """Write ``record.npz`` and ``record.json`` into ``directory`` (created)."""
         out = Path(directory)
         out.mkdir(parents=True, exist_ok=True)
-        arrays = {name: getattr(self, name) for name in (*ARRAY_FIELDS, *OPTIONAL_ARRAY_FIELDS)}
+        arrays = {name: getattr(self, name)
+                  for name in (*ARRAY_FIELDS, *OPTIONAL_ARRAY_FIELDS, *_LABEL_ARRAYS)}
         tmp = out / "record.tmp.npz"
         np.savez_compressed(tmp, **arrays)
         tmp.replace(out / "record.npz")
         meta = {f.name: getattr(self, f.name) for f in fields(self)
-                if f.name not in ARRAY_FIELDS and f.name not in OPTIONAL_ARRAY_FIELDS}
+                if f.name not in (*ARRAY_FIELDS, *OPTIONAL_ARRAY_FIELDS, *_LABEL_ARRAYS)}
         meta["targets"] = [t.as_dict() for t in self.targets]
         (out / "record.json").write_text(json.dumps(finite(meta), indent=1, allow_nan=False,
                                                     default=_json_default))
@@ -162,7 +193,7 @@ class SimulationRecord:
         with np.load(src / "record.npz") as data:
             # records written before the AIS link carry no track ages
             arrays = {name: data[name] for name in ARRAY_FIELDS if name in data.files}
-            arrays.update({name: data[name] for name in OPTIONAL_ARRAY_FIELDS
+            arrays.update({name: data[name] for name in (*OPTIONAL_ARRAY_FIELDS, *_LABEL_ARRAYS)
                            if name in data.files})
         return cls(**meta, **arrays)
 

@@ -21,7 +21,7 @@ from vesselmpc.scenario.vessels import own_vessel
 from vesselmpc.sim import build
 from vesselmpc.sim.controlled_target import ControlledTarget
 from vesselmpc.sim.planning_setup import build_planning
-from vesselmpc.sim.recording import SimulationRecord, TargetInfo
+from vesselmpc.sim.recording import SimulationRecord, TargetInfo, label_codes
 from vesselmpc.targets.motion import TargetShip
 
 Progress = Callable[[int, int], None]
@@ -229,6 +229,13 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
                     else np.zeros((0, fine_t.size, 5)))
     t_arr = np.array(log.t)
     limits = description.limits
+    nmpc_codes = np.array(log.situation, dtype=np.int64).reshape(n_steps, len(targets))
+    # ONE label per target, the one that drove the decisions: the planner's in planned
+    # mode (the NMPC's own classifier, which sets its side constraints, is kept apart)
+    history = (planning.planner.history() if planning is not None
+               else {} if avoidance is None else avoidance.history())
+    codes = (nmpc_codes if planning is None
+             else label_codes(history, [tg.id for tg in targets], t_arr))
     return SimulationRecord(
         name=scenario.scenario.name, backend=backend_name,
         scenario=scenario.model_dump(mode="json"),
@@ -247,7 +254,7 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
         bound_violation=np.array(log.bound_violation),
         constraint_slack=np.array(log.constraint_slack),
         predicted_x=np.array(log.predicted_x), predicted_u=np.array(log.predicted_u),
-        situation=np.array(log.situation, dtype=np.int64).reshape(n_steps, len(targets)),
+        situation=codes, nmpc_situation=nmpc_codes,
         side_active=np.array(log.side_active, dtype=bool).reshape(n_steps, len(targets)),
         track_age=np.array(log.track_age, dtype=float).reshape(n_steps, len(targets)),
         track_reports=np.array(log.track_reports, dtype=np.int64).reshape(n_steps,
@@ -264,9 +271,7 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
                  for tg in targets],
         domain=None if description.collision is None else description.collision.domain.value,
         situation_labels=list(SITUATION_LABELS),
-        # the labels that drove the decisions: the planner's in planned mode
-        situation_history=(planning.planner.history() if planning is not None
-                           else {} if avoidance is None else avoidance.history()),
+        situation_history=history,
         safety_distance=0.0 if scenario.collision is None else scenario.collision.safety_distance,
         ais=None if link is None else link.summary(),
         planner={} if planning is None else _planner_log(planning.planner),
