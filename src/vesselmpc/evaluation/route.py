@@ -8,8 +8,8 @@ route is the reference path itself.
 
 - :func:`polyline_distance`: distance (m) of points to a polyline;
 - :func:`route_course`: the course the route asks for (rad) at each sample: the
-  bearing of the nearest leg in planned mode, the reference's course (heading plus
-  its sideslip) at the time in tracking mode.
+  bearing of the nearest leg in planned mode, the reference's heading at the time in
+  tracking mode.
 """
 
 from __future__ import annotations
@@ -73,14 +73,12 @@ def route_distance(record: Any, positions: FloatArray) -> FloatArray:
 def route_course(record: Any, t: FloatArray, positions: FloatArray) -> FloatArray:
     """The course the route asks for (rad) at times ``t`` (s) and own positions
     ``(n, 2)`` (m): the nearest leg's bearing in planned mode, else the reference's
-    course over the water (its heading plus its sideslip) at the last control step
-    at or before each time."""
+    heading, interpolated between the control steps (the source's reference path
+    moves along its heading)."""
     if planned(record):
         path = np.asarray(record.planner["route"], dtype=float)
         seg = np.diff(path, axis=0)
         bearings = np.arctan2(seg[:, 1], seg[:, 0])
         return np.asarray(bearings[_nearest_leg(np.asarray(positions, dtype=float), path)[1]])
-    ref = np.asarray(record.x_ref, dtype=float)
-    chi = ref[:, StateIndex.PSI] + np.arctan2(ref[:, StateIndex.V], ref[:, StateIndex.U])
-    k = np.searchsorted(np.asarray(record.t, dtype=float), t, side="right") - 1
-    return np.asarray(chi[np.clip(k, 0, chi.size - 1)])
+    psi_ref = np.unwrap(np.asarray(record.x_ref, dtype=float)[:, StateIndex.PSI])
+    return np.asarray(np.interp(t, np.asarray(record.t, dtype=float), psi_ref))
