@@ -1,10 +1,12 @@
 """Acceptance of collision avoidance on the source's chapter 7 scenarios (acados)."""
 
+import numpy as np
 import pytest
 
 from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.paths import resolve_scenario
 from vesselmpc.scenario.loader import load_scenario
+from vesselmpc.sim.recording import label_codes
 from vesselmpc.sim.runner import run_scenario
 
 pytestmark = [pytest.mark.slow, pytest.mark.acados]
@@ -59,10 +61,17 @@ def test_multi_target_planned() -> None:
     # the planner (default mode) labels what it acts on; the head-on and the give-way
     # target pass on own port side (T3, the stand-on case, passes ahead clear of the
     # preferred distance and is never a risk)
-    s = summary("multi_target")
+    rec = run_scenario(load_scenario(resolve_scenario("multi_target")))
+    s = run_summary(rec)
     assert s["domain_violations"] == 0 and s["collision"] is False
     labels = {t["id"]: {label for _, label in t["labels"]} - {"safe"} for t in s["targets"]}
     assert labels["T1"] == {"head_on"} and labels["T2"] == {"crossing_give_way"}
+    # one label per target: the plotted codes are the summary's (planner's) labels, the
+    # NMPC's internal classifier is recorded apart
+    history = {t["id"]: [(t_s, label) for t_s, label in t["labels"]] for t in s["targets"]}
+    assert np.array_equal(rec.situation, label_codes(history, [t.id for t in rec.targets],
+                                                     rec.t))
+    assert rec.nmpc_situation.shape == rec.situation.shape
     assert labels["T3"] <= {"crossing_stand_on"}
     assert s["first_course_change"] == "starboard"
     assert [t["passing_side"] for t in s["targets"][:2]] == ["port", "port"]
