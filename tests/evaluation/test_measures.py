@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hand_built import DT, T, U, straight
 
 from vesselmpc.colav.colregs import Situation
 from vesselmpc.evaluation.crossing import crossed_ahead_distance, crossed_ahead_within
@@ -28,10 +29,6 @@ from vesselmpc.evaluation.seamanship import seamanship_metrics
 from vesselmpc.evaluation.tracking import tracking_metrics
 from vesselmpc.planning.slots import SITUATION_CODES
 from vesselmpc.sim.recording import TargetInfo, label_codes
-
-DT = 0.5
-T = np.arange(0.0, 1500.0 + 1e-9, DT)
-U = 5.0  # m/s through the water
 
 
 def own_states(knots: list[tuple[float, float]], current: tuple[float, float] = (0.0, 0.0),
@@ -51,12 +48,6 @@ def own_states(knots: list[tuple[float, float]], current: tuple[float, float] = 
     x[:, 4] = -np.sin(psi) * vn + np.cos(psi) * ve
     x[:, 5] = np.gradient(psi, T)
     return x
-
-
-def straight(north: float, east: float, course: float, speed: float) -> np.ndarray:
-    vn, ve = speed * math.cos(course), speed * math.sin(course)
-    return np.stack([north + vn * T, east + ve * T, np.full(T.size, vn), np.full(T.size, ve),
-                     np.full(T.size, course)], axis=-1)
 
 
 def record(x: np.ndarray, targets: list[np.ndarray], labels: dict[str, list[tuple[float, str]]],

@@ -8,13 +8,10 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hand_built import DT, T, U, straight
 
 from vesselmpc.evaluation.seamanship import seamanship_metrics
 from vesselmpc.sim.recording import TargetInfo
-
-DT = 0.5
-T = np.arange(0.0, 1500.0 + 1e-9, DT)
-U = 5.0
 
 
 def own_states(knots: list[tuple[float, float]], speed: Any = U) -> np.ndarray:
@@ -28,12 +25,6 @@ def own_states(knots: list[tuple[float, float]], speed: Any = U) -> np.ndarray:
     x[:, 1] = np.concatenate([[0.0], np.cumsum(0.5 * (ve[1:] + ve[:-1]) * DT)])
     x[:, 2], x[:, 3], x[:, 5] = psi, u, np.gradient(psi, T)
     return x
-
-
-def straight(north: float, east: float, course: float, speed: float) -> np.ndarray:
-    vn, ve = speed * math.cos(course), speed * math.sin(course)
-    return np.stack([north + vn * T, east + ve * T, np.full(T.size, vn), np.full(T.size, ve),
-                     np.full(T.size, course)], axis=-1)
 
 
 def record(x: np.ndarray, targets: list[np.ndarray], labels: dict[str, list[tuple[float, str]]],

@@ -79,10 +79,8 @@ class EncounterScore:
     target_id: str
     min_distance: float
     time_cpa: float
-    collision: bool
-    collision_time: float
-    domain_violation: bool
-    violation_duration: float
+    collision_time: float  # s, the first hull contact (NaN: none)
+    violation_duration: float  # s with the domains overlapping (0: none)
     entered: bool = False
     entry_time: float = NAN
     # s: a stand-on target's release, from which rule 17(a)(ii)/(b) lets own ship act
@@ -92,6 +90,16 @@ class EncounterScore:
     scores: dict[str, float] = field(default_factory=lambda: {r: NAN for r in RULES})
     penalties: dict[str, float] = field(default_factory=dict)
     manoeuvre: Manoeuvre = field(default_factory=Manoeuvre)
+
+    @property
+    def collision(self) -> bool:
+        """The hulls touched at some sample."""
+        return not math.isnan(self.collision_time)
+
+    @property
+    def domain_violation(self) -> bool:
+        """The domains overlapped at some sample."""
+        return self.violation_duration > 0.0
 
     def row(self) -> dict[str, Any]:
         """Flat mapping for the results table (angles in deg, fields ``*_deg``)."""
@@ -157,9 +165,7 @@ def score_encounter(own: Track, target: Track, geometry: PairGeometry | None = N
     dt = own.dt
     out = EncounterScore(
         target_id=target_id, min_distance=r_cpa, time_cpa=float(own.t[i_cpa]),
-        collision=bool(contact.any()),
         collision_time=float(own.t[np.argmax(contact)]) if contact.any() else NAN,
-        domain_violation=bool(violation.any()),
         violation_duration=float(np.sum(dt[violation])),
         passing_side=passing_side_at(own, target, i_cpa))
     s_range = rules.range_score(r_cpa, cfg)
@@ -292,7 +298,8 @@ class RunScore:
 
     def as_dict(self) -> dict[str, Any]:
         return {"metrics": dict(self.metrics),
-                "targets": [asdict(t) for t in self.targets]}
+                "targets": [{**asdict(t), "collision": t.collision,
+                             "domain_violation": t.domain_violation} for t in self.targets]}
 
 
 def run_metrics(targets: list[EncounterScore]) -> dict[str, Any]:
