@@ -138,6 +138,22 @@ def test_the_crab_a_steady_current_forces_is_not_an_alteration() -> None:
     assert fa["size_deg"] == pytest.approx(30.0, abs=3.0)
 
 
+def test_a_yaw_of_a_few_seconds_past_the_threshold_is_not_the_first_alteration() -> None:
+    # the source's crossing_ellipse with the observer: own heading yaws 5.2 deg to port
+    # for 4 s, then alters 48 deg to starboard and swings back past the route to port.
+    # The old measure called the yaw the first alteration, "port, 43 deg", beside a
+    # starboard first_course_change.
+    x = own_states([(0, 0), (960, 0), (962, -5.5), (966, -5.5), (968, 0), (990, 48),
+                    (1030, 48), (1060, -40), (1090, 0), (1500, 0)])
+    rec = record(x, [straight(2 * U * 1000.0, 3000.0, -math.pi / 2, U)],
+                 {"T1": [(0.0, "safe"), (415.0, "crossing_give_way")]}, NORTH)
+    enc = encounter_metrics(rec)
+    fa = enc["targets"][0]["first_alteration"]
+    assert fa["side"] == "starboard" and enc["first_course_change"] == "starboard"
+    assert fa["size_deg"] == pytest.approx(48.0, abs=0.5)
+    assert fa["t_s"] == pytest.approx(966.0, abs=1.0)  # where the heading began to turn
+
+
 def _route_turn_then_head_on() -> Any:
     # the route turns 40 deg to port at 3000 m north (600 s); a crossing target is
     # labelled at 300 s, before the turn, and kept; a head-on target is labelled at

@@ -13,13 +13,14 @@ turn of the route is an alteration, and an alteration under way counts with its 
 side relative to the route.
 
 - *first alteration* of a target: the first excursion of that deviation beyond
-  ``ALTERATION_THRESHOLD_DEG`` that is under way when the target is first labelled
-  (not safe), or starts after it (so an alteration already made for another target
-  counts for this one too, from its start). ``t_s`` its start (where the heading
-  began to turn that way), ``range_m`` the target's range then, ``tcpa_s`` the
-  constant-velocity time to the CPA then, ``side`` the side of the excursion,
-  ``size_deg`` the largest deviation on that side within ``ALTERATION_WINDOW_S`` of
-  the start.
+  ``ALTERATION_THRESHOLD_DEG``, held there for at least ``ALTERATION_HELD_S`` (a
+  shorter one is the yaw of a ship keeping its course, not an alteration), that is
+  under way when the target is first labelled (not safe), or starts after it (so an
+  alteration already made for another target counts for this one too, from its
+  start). ``t_s`` its start (where the heading began to turn that way), ``range_m``
+  the target's range then, ``tcpa_s`` the constant-velocity time to the CPA then,
+  ``side`` the side of the excursion, ``size_deg`` the largest deviation on that side
+  within ``ALTERATION_WINDOW_S`` of the start.
 - *first course change* of the run: the side of the earliest first alteration over
   the targets (:func:`earliest_side`), so the two never disagree.
 """
@@ -31,6 +32,7 @@ from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from vesselmpc.conventions import FloatArray, StateIndex, wrap_angle
 from vesselmpc.evaluation.labels import labelled
@@ -40,6 +42,7 @@ from vesselmpc.targets.motion import KinematicsColumn
 
 ALTERATION_THRESHOLD_DEG = 5.0
 ALTERATION_WINDOW_S = 300.0
+ALTERATION_HELD_S = 10.0
 _POSITION = slice(StateIndex.X, StateIndex.Y + 1)
 _MIN_SPEED = 1e-3  # m/s through the water below which no course is made good
 
@@ -76,9 +79,22 @@ def heading_deviation(record: Any) -> FloatArray:
     return np.asarray(wrap_angle(x[:, StateIndex.PSI] - course - current_crab(record, course)))
 
 
-def _excursion_start(dev: FloatArray, at: int, threshold: float) -> int | None:
-    """Index where the excursion under way at ``at`` (or the next one) starts."""
-    outside = np.abs(dev) > threshold
+def _held(outside: NDArray[np.bool_], min_len: int) -> NDArray[np.bool_]:
+    """``outside`` without its runs shorter than ``min_len`` samples (a run that lasts
+    to the end of the record is kept)."""
+    out = outside.copy()
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], outside.astype(np.int8), [0]])))
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        if b - a < min_len and b < outside.size:
+            out[a:b] = False
+    return out
+
+
+def _excursion_start(dev: FloatArray, at: int, threshold: float,
+                     min_len: int = 1) -> int | None:
+    """Index where the excursion under way at ``at`` (or the next one) starts; only
+    excursions held for ``min_len`` samples count."""
+    outside = _held(np.abs(dev) > threshold, min_len)
     if outside[at]:
         inside = np.flatnonzero(~outside[:at])
         return int(inside[-1] + 1) if inside.size else 0
@@ -101,6 +117,7 @@ def first_alterations(record: Any) -> list[dict[str, Any] | None]:
     threshold = math.radians(ALTERATION_THRESHOLD_DEG)
     step = float(ft[1] - ft[0]) if ft.size > 1 else 1.0
     window = max(1, round(ALTERATION_WINDOW_S / max(step, 1e-9)))
+    held = max(1, round(ALTERATION_HELD_S / max(step, 1e-9)))
     out: list[dict[str, Any] | None] = []
     for i, info in enumerate(record.targets):
         ivs = labelled(record, info.id)
@@ -108,7 +125,7 @@ def first_alterations(record: Any) -> list[dict[str, Any] | None]:
             out.append(None)
             continue
         ka = min(int(np.searchsorted(ft, ivs[0][0])), ft.size - 1)
-        ks = _excursion_start(dev, ka, threshold)
+        ks = _excursion_start(dev, ka, threshold, held)
         if ks is None:
             out.append(None)
             continue
