@@ -32,9 +32,8 @@ from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray, StateIndex, wrap_angle
+from vesselmpc.conventions import BoolArray, FloatArray, StateIndex, wrap_angle
 from vesselmpc.evaluation.labels import labelled
 from vesselmpc.evaluation.route import route_course
 from vesselmpc.models.dynamics import DisturbanceIndex
@@ -79,7 +78,7 @@ def heading_deviation(record: Any) -> FloatArray:
     return np.asarray(wrap_angle(x[:, StateIndex.PSI] - course - current_crab(record, course)))
 
 
-def _held(outside: NDArray[np.bool_], min_len: int) -> NDArray[np.bool_]:
+def _held(outside: BoolArray, min_len: int) -> BoolArray:
     """``outside`` without its runs shorter than ``min_len`` samples (a run that lasts
     to the end of the record is kept)."""
     out = outside.copy()

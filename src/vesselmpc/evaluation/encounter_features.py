@@ -19,17 +19,16 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
 
 from vesselmpc.colav.colregs import Situation, classify_geometry
 from vesselmpc.colav.cpa import closest_approach
 from vesselmpc.colav.domains import Domain, DomainPair
-from vesselmpc.conventions import FloatArray, wrap_angle
+from vesselmpc.conventions import BoolArray, FloatArray, wrap_angle
 from vesselmpc.errors import ConfigError, DimensionError
 from vesselmpc.evaluation.scoring_config import ScoringConfig
 from vesselmpc.evaluation.tracks import Track
 
-BoolArray = NDArray[np.bool_]
+
 def _table_7_1() -> DomainPair:
     return DomainPair(Domain.circle(40.0), Domain.circle(40.0), 20.0)
 

@@ -17,9 +17,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray, StateIndex
+from vesselmpc.conventions import FloatArray, IntArray, StateIndex
 
 _POSITION = slice(StateIndex.X, StateIndex.Y + 1)
 _CHUNK = 2048
@@ -42,7 +41,7 @@ def route_of(record: Any) -> tuple[FloatArray, float]:
 
 
 def _nearest_leg(points: FloatArray,
-                 path: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
+                 path: FloatArray) -> tuple[FloatArray, IntArray]:
     """Per point ``(n, 2)``: distance (m) to the polyline ``(m, 2)`` and the index of
     its nearest leg."""
     a = path[:-1]
