@@ -5,9 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray, StateIndex, wrap_angle
+from vesselmpc.conventions import BoolArray, FloatArray, StateIndex, wrap_angle
 from vesselmpc.evaluation.route import planned, route_distance
 from vesselmpc.sim.recording import SimulationRecord
 
@@ -34,7 +33,7 @@ def _boxed_in(record: SimulationRecord) -> dict[str, Any]:
             "boxed_in_first_t_s": float(record.t[first[0]]) if first.size else None}
 
 
-def _failed_steps(record: SimulationRecord) -> NDArray[np.bool_]:
+def _failed_steps(record: SimulationRecord) -> BoolArray:
     fallback = np.asarray(record.fallback, dtype=bool)
     rescued = np.asarray(record.rescued, dtype=bool)
     if rescued.shape != fallback.shape:
