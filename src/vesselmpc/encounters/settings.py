@@ -14,7 +14,9 @@ from pydantic import Field, field_validator, model_validator
 from vesselmpc.charts.schema import ChartConfig
 from vesselmpc.colav.domains import Domain, DomainPair, checked_axes
 from vesselmpc.control.ocp import Horizon
-from vesselmpc.models.library import vessel_names
+from vesselmpc.errors import ConfigError
+from vesselmpc.models.library import get_vessel, vessel_names
+from vesselmpc.models.speed import too_fast, top_speed
 from vesselmpc.sensors.suite import Sensors
 from vesselmpc.validation import Finite, NonNegative, Positive, Strict
 
@@ -262,6 +264,10 @@ class GeneratorConfig(Strict):
     def _counts(self) -> GeneratorConfig:
         if self.min_targets > self.max_targets:
             raise ValueError("min_targets must not exceed max_targets")
+        own = get_vessel(self.own_vessel)
+        problem = too_fast(self.own_speed, top_speed(own), own.name)
+        if problem is not None:
+            raise ConfigError("generator.own_speed", problem)
         return self
 
     def sector(self, kind: EncounterType) -> EncounterSector:

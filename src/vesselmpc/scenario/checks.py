@@ -15,6 +15,7 @@ import inspect
 import numpy as np
 
 from vesselmpc.errors import ConfigError
+from vesselmpc.models.speed import too_fast, top_speed
 from vesselmpc.observers import ContinuousNDO
 from vesselmpc.observers.base import observer_gain
 from vesselmpc.observers.ndo import RK4_STABILITY_LIMIT
@@ -46,6 +47,34 @@ def _limits(scenario: Scenario, source: str) -> None:
                           f"{exc.problem} (in {source})") from None
 
 
+def _speeds(scenario: Scenario, source: str) -> None:
+    """Speeds the ship cannot reach: the reference's and the own ship's start above the
+    own vessel's top speed at the controller's largest surge force, an NMPC target's
+    above its vessel's (a scripted target moves at any speed: its vessel is its size)."""
+    own = vessels.own_vessel(scenario)
+    tau_u_max = vessels.input_limits(scenario).tau_u_max
+    limit = "" if scenario.controller.limits.tau_u_max is None else (
+        f"at controller.limits.tau_u_max = {tau_u_max:g} N")
+    top = top_speed(own, tau_u_max)
+    ref = scenario.reference
+    given = [("own_ship.initial.surge", scenario.own_ship.initial.surge)]
+    if ref.type == "waypoints":
+        given.insert(0, ("reference.speed", ref.speed))
+    else:
+        given.insert(0, ("reference.initial.surge", ref.initial.surge))
+    for where, speed in given:
+        problem = too_fast(speed, top, own.name, limit)
+        if problem is not None:
+            raise ConfigError(where, f"{problem} (in {source})")
+    for i, target in enumerate(scenario.targets):
+        if target.controller != "nmpc":
+            continue
+        spec = vessels.resolve_vessel(scenario, target.vessel)
+        problem = too_fast(target.speed, top_speed(spec), spec.name)
+        if problem is not None:
+            raise ConfigError(f"targets.{i}.speed", f"{problem} (in {source})")
+
+
 def _observer(scenario: Scenario, source: str) -> None:
     cfg = scenario.controller.observer
     if not cfg.enabled:
@@ -64,6 +93,8 @@ def _observer(scenario: Scenario, source: str) -> None:
 
 
 def check_scenario_settings(scenario: Scenario, source: str) -> None:
-    """:class:`ConfigError` for input bounds or an observer gain the run would refuse."""
+    """:class:`ConfigError` for input bounds, speeds or an observer gain the run would
+    refuse."""
     _limits(scenario, source)
+    _speeds(scenario, source)
     _observer(scenario, source)
