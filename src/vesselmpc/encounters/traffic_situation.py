@@ -58,7 +58,7 @@ from vesselmpc.encounters.traffic_format import (
 from vesselmpc.encounters.traffic_ranges import check_ranges
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
-from vesselmpc.scenario.loader import apply_override, validate_scenario
+from vesselmpc.scenario.loader import validate_with_overrides
 from vesselmpc.scenario.schema import Scenario
 from vesselmpc.targets.domain_size import domain_for_size
 from vesselmpc.validation import (
@@ -221,9 +221,7 @@ def load_traffic_situation(path: str | Path, options: ImportOptions | None = Non
     (``key.path=value``, as ``vesselmpc run --set``) apply to the imported scenario."""
     opt = options or ImportOptions(name=Path(path).stem)
     data = traffic_situation_to_data(read_traffic_situation(path), opt)
-    for assignment in overrides:
-        apply_override(data, assignment)
-    return validate_scenario(data, source=str(path))
+    return validate_with_overrides(data, overrides, str(path))
 
 
 def is_traffic_situation_file(path: str | Path) -> bool:

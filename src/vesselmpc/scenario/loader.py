@@ -76,10 +76,12 @@ def _index(key: str, node: list[Any], where: str) -> int:
 _TAGGED = {"reference", "bias"}
 
 
-def validate_scenario(data: Mapping[str, Any], source: str = "<scenario>") -> Scenario:
-    """Validate a raw mapping; :class:`ConfigError` names every bad field."""
+def validate_scenario(data: Mapping[str, Any], source: str = "<scenario>",
+                      first: Iterable[str] = ()) -> Scenario:
+    """Validate a raw mapping; :class:`ConfigError` names every bad field (those under
+    the paths ``first`` first)."""
     scenario = validate_model(Scenario, dict(data), source=source, root="<scenario>",
-                              schema="scenario", tagged=_TAGGED)
+                              schema="scenario", tagged=_TAGGED, first=tuple(first))
     check_run_size(scenario, source)
     check_scenario_settings(scenario, source)
     return check_chart(scenario, source)
@@ -90,9 +92,48 @@ def load_raw(path: str | Path) -> dict[str, Any]:
     return read_toml(path)
 
 
-def load_scenario(path: str | Path, overrides: Iterable[str] = ()) -> Scenario:
-    """Read ``path``, apply ``overrides`` (``key.path=value``) and validate."""
-    data = copy.deepcopy(load_raw(path))
+def validate_with_overrides(data: dict[str, Any], overrides: Iterable[str],
+                            source: str) -> Scenario:
+    """Apply ``overrides`` (``--set key.path=value``) to ``data`` (in place) and
+    validate; an error in a field an override set names the option, not the file:
+    ``--set controller.horizn=20: unknown key controller.horizn (...)``."""
+    applied: list[tuple[str, str]] = []
     for assignment in overrides:
-        apply_override(data, assignment)
-    return validate_scenario(data, source=str(path))
+        try:
+            apply_override(data, assignment)
+        except ConfigError as exc:
+            if exc.field == "--set":
+                raise
+            raise ConfigError(f"--set {assignment.strip()}",
+                              f"{exc.field}: {exc.problem}") from None
+        key = ".".join(p for p in assignment.split("=", 1)[0].strip().split(".") if p)
+        applied.append((key, assignment.strip()))
+    try:
+        return validate_scenario(data, source=source, first=[key for key, _ in applied])
+    except ConfigError as exc:
+        raise _naming_option(exc, applied, source) from None
+
+
+def _naming_option(exc: ConfigError, applied: list[tuple[str, str]],
+                   source: str) -> ConfigError:
+    """``exc`` told as an error of the last override that set its field (or a section
+    around it), else ``exc`` itself."""
+    field = exc.field
+    for key, assignment in reversed(applied):
+        if field == key or field.startswith(key + ".") or key.startswith(field + "."):
+            problem = exc.problem
+            if "; also " not in problem:
+                problem = problem.removesuffix(f" (in {source})")
+            if field != key:
+                return ConfigError(f"--set {assignment}", f"{field}: {problem}")
+            if problem.startswith("unknown key"):
+                problem = f"unknown key {key}" + problem.removeprefix("unknown key")
+            return ConfigError(f"--set {assignment}", problem)
+    return exc
+
+
+def load_scenario(path: str | Path, overrides: Iterable[str] = ()) -> Scenario:
+    """Read ``path``, apply ``overrides`` (``key.path=value``) and validate; an error
+    in a field an override set names the override (``--set key=value: ...``)."""
+    data = copy.deepcopy(load_raw(path))
+    return validate_with_overrides(data, overrides, str(path))

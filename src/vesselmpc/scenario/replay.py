@@ -34,7 +34,7 @@ from vesselmpc.colav.domains import Domain, DomainShape
 from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
-from vesselmpc.scenario.loader import apply_override, validate_scenario
+from vesselmpc.scenario.loader import validate_with_overrides
 from vesselmpc.scenario.schema import Scenario
 from vesselmpc.targets.domain_size import domain_for_size
 
@@ -172,11 +172,10 @@ def build_replay(recording: Recording, *, own_mmsi: int | None = None,
     if abs(frame.lat0_deg) <= 85.0:  # plots label lat/lon (the schema's origin range)
         data["origin"] = {"lat_deg": frame.lat0_deg, "lon_deg": frame.lon0_deg}
     data["collision"]["max_targets"] = max(1, len(ships))
-    for assignment in overrides:
-        apply_override(data, assignment)
-    if data.get("targets"):
+    overrides = list(overrides)
+    if any(o.split("=", 1)[0].strip().split(".")[0] == "targets" for o in overrides):
         raise ConfigError("--set", "targets: a replay's targets are the recorded ships")
-    scenario = validate_scenario(data, source=recording.path)
+    scenario = validate_with_overrides(data, overrides, recording.path)
     shape = DomainShape.CIRCLE if scenario.collision is None else DomainShape(
         scenario.collision.domain)
     targets = []
