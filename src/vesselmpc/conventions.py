@@ -20,6 +20,8 @@ from typing import overload
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from vesselmpc.errors import ConfigError
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
@@ -62,6 +64,17 @@ def wrap_angle(angle: float | FloatArray) -> float | FloatArray:
     if np.ndim(wrapped) == 0:
         return float(wrapped)
     return np.asarray(wrapped, dtype=float)
+
+
+def checked_radians(name: str, value: float, deg_field: str | None = None) -> float:
+    """``value`` (an angle in rad) when it lies within +-2 pi; :class:`ConfigError`
+    naming ``name`` otherwise (degrees passed where radians belong), with a hint to
+    ``deg_field``, the field that takes the angle in degrees, where one exists."""
+    if not -_TWO_PI <= value <= _TWO_PI:
+        hint = (f"did you mean {deg_field} = {value:g}?" if deg_field else
+                f"{value:g} deg would be {math.radians(value):.4g} rad (math.radians)")
+        raise ConfigError(name, f"{value:g} rad is outside ±2π: radians here; {hint}")
+    return value
 
 
 def angle_difference(a: ArrayLike, b: ArrayLike) -> FloatArray | float:

@@ -30,7 +30,7 @@ def test_heading_default_is_course_and_explicit_heading_is_wrapped() -> None:
     west = TargetTrack("w", [0.0, 0.0], [0.0, -2.0])
     assert west.heading == pytest.approx(-math.pi / 2)  # NED: west is -90 deg
     # heading differs from course (drift): kept as given, wrapped to (-pi, pi]
-    crab = TargetTrack("c", [0.0, 0.0], [1.0, 0.0], heading=2 * math.pi + 0.1)
+    crab = TargetTrack("c", [0.0, 0.0], [1.0, 0.0], heading=-2 * math.pi + 0.1)
     assert crab.heading == pytest.approx(0.1)
     assert crab.course == pytest.approx(0.0)
     assert crab.length == 32.0 and crab.beam == 9.0

@@ -19,7 +19,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from vesselmpc.colav.domains import Domain
-from vesselmpc.conventions import FloatArray, StateIndex, body_to_ned, wrap_angle
+from vesselmpc.conventions import (
+    FloatArray,
+    StateIndex,
+    body_to_ned,
+    checked_radians,
+    wrap_angle,
+)
 from vesselmpc.errors import ConfigError
 
 MIN_SPEED_FOR_COURSE = 1e-6
@@ -47,7 +53,8 @@ class TargetTrack:
         id: identifier (MMSI, radar track number, ...), non-empty.
         position: ``[north, east]`` in m (NED).
         velocity: velocity over ground ``[v_north, v_east]`` in m/s (NED).
-        heading: heading in rad, clockwise from north, wrapped to ``(-pi, pi]``;
+        heading: heading in rad, clockwise from north, within +-2 pi (beyond is an
+            error: degrees passed as radians), wrapped to ``(-pi, pi]``;
             NaN (the default, "not reported") or ``None`` means the course of
             ``velocity``; it must be given when the target is stationary.
         length: length overall, m (default: the 32 m vessel of appendix A).
@@ -79,7 +86,7 @@ class TargetTrack:
             if not isinstance(self.heading, (int, float)) or not math.isfinite(self.heading):
                 raise ConfigError("target.heading",
                                   f"must be a finite angle in rad, got {self.heading!r}")
-            heading = wrap_angle(float(self.heading))
+            heading = wrap_angle(checked_radians("target.heading", float(self.heading)))
         object.__setattr__(self, "heading", heading)
         object.__setattr__(self, "length", _positive("target.length", self.length))
         object.__setattr__(self, "beam", _positive("target.beam", self.beam))
@@ -90,7 +97,8 @@ class TargetTrack:
     def from_course_speed(cls, id: str, position: ArrayLike, course: float, speed: float,
                           heading: float = math.nan, length: float = 32.0,
                           beam: float = 9.0, domain: Domain | None = None) -> TargetTrack:
-        """Track from course over ground (rad, from north) and speed over ground (m/s).
+        """Track from course over ground (rad, from north, within +-2 pi) and speed over
+        ground (m/s).
 
         Without ``heading`` the heading is the course, also for a stationary target.
         """
@@ -99,6 +107,7 @@ class TargetTrack:
                               f"must be a non-negative finite number, got {speed!r}")
         if not math.isfinite(course):
             raise ConfigError("target.course", f"must be a finite angle in rad, got {course!r}")
+        checked_radians("target.course", float(course))
         velocity = speed * np.array([math.cos(course), math.sin(course)])
         if math.isnan(heading) and speed < MIN_SPEED_FOR_COURSE:
             heading = course
@@ -112,7 +121,7 @@ class TargetTrack:
         x = np.asarray(state, dtype=float).reshape(-1)
         if x.size != 6 or not np.all(np.isfinite(x)):
             raise ConfigError("target.state", f"expected 6 finite numbers, got {state!r}")
-        psi = float(x[StateIndex.PSI])
+        psi = wrap_angle(float(x[StateIndex.PSI]))  # a simulated heading runs on in turns
         velocity = body_to_ned(x[StateIndex.U:StateIndex.V + 1], psi)
         return cls(id, x[StateIndex.X:StateIndex.Y + 1], velocity, psi, length, beam, domain)
 

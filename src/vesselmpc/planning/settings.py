@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from vesselmpc.conventions import checked_radians
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning.target_motion import TargetMotionSettings
 from vesselmpc.validation import NonNegative, Positive, Section
@@ -158,6 +159,10 @@ class PlannerSettings(Section, path="collision.planner"):
         if any(abs(o) > math.pi for o in self.course_offsets):
             raise ConfigError("collision.planner.course_offsets_deg",
                               "must lie within [-180, 180] degrees")
+        for name in ("min_give_way_offset", "min_head_on_offset", "max_intercept",
+                     "clear_intercept"):
+            checked_radians(f"collision.planner.{name}", getattr(self, name),
+                            f"collision.planner.{name}_deg")
         if 1.0 not in self.speed_factors:
             raise ConfigError("collision.planner.speed_factors", "must contain 1")
         if any(not 0.0 <= f <= 1.0 for f in self.speed_factors):

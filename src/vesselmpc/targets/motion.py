@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike
 
 from vesselmpc.colav.domains import Domain
 from vesselmpc.colav.track import TargetTrack
-from vesselmpc.conventions import FloatArray, StateIndex
+from vesselmpc.conventions import FloatArray, StateIndex, checked_radians, wrap_angle
 from vesselmpc.errors import ConfigError
 from vesselmpc.guidance.waypoints import WaypointReference
 from vesselmpc.models.parameters import VesselSpec
@@ -51,6 +51,9 @@ class Manoeuvre:
     speed_factor: float = 1.0
     rate: float = np.radians(1.0)
     speed_change_time: float = 30.0
+
+    def __post_init__(self) -> None:
+        checked_radians("manoeuvre.course_change", self.course_change)
 
     @property
     def turn_time(self) -> float:
@@ -199,7 +202,7 @@ def kinematics_track(id: str, row: FloatArray, length: float, beam: float,
     """A :class:`TargetTrack` from a ``[north, east, v_north, v_east, heading]`` row."""
     return TargetTrack(id, row[KinematicsColumn.NORTH:KinematicsColumn.EAST + 1],
                        row[KinematicsColumn.V_NORTH:KinematicsColumn.V_EAST + 1],
-                       float(row[KinematicsColumn.HEADING]), length, beam, domain)
+                       wrap_angle(float(row[KinematicsColumn.HEADING])), length, beam, domain)
 
 
 def target_from_course(id: str, spec: VesselSpec, north: float, east: float, course: float,
