@@ -74,3 +74,24 @@ def test_prediction_rejects_non_finite_offsets() -> None:
     assert err.value.field == "dt_offsets"
     with pytest.raises(ConfigError):
         TargetTrack.from_course_speed("a", [0, 0], course=0.0, speed=-1.0)
+
+
+def test_degrees_passed_as_radians_are_refused_and_named() -> None:
+    """270 (deg meant) is 43 turns in rad: an error naming the argument, not a wrap."""
+    with pytest.raises(ConfigError) as err:
+        TargetTrack("t", [0.0, 0.0], [1.0, 0.0], heading=270.0)
+    assert str(err.value) == ("target.heading: 270 rad is outside ±2π: radians here; 270 deg "
+                              "would be 4.712 rad (math.radians)")
+    with pytest.raises(ConfigError, match=r"^target\.course: 90 rad is outside ±2π"):
+        TargetTrack.from_course_speed("t", [0.0, 0.0], course=90.0, speed=3.0)
+    # a full turn either way is still an angle in rad
+    assert TargetTrack("t", [0, 0], [1, 0], heading=-1.5 * math.pi).heading == pytest.approx(
+        math.pi / 2)
+
+
+def test_a_simulated_heading_that_ran_on_through_turns_is_wrapped() -> None:
+    """A plant's heading is continuous across turns (here 3 turns and a quarter)."""
+    psi = 6.5 * math.pi
+    track = TargetTrack.from_vessel_state("own ship", [0.0, 0.0, psi, 5.0, 0.0, 0.0])
+    assert track.heading == pytest.approx(math.pi / 2)
+    assert track.velocity == pytest.approx([0.0, 5.0], abs=1e-9)

@@ -25,8 +25,9 @@ from vesselmpc.encounters.traffic_situation import read_traffic_situation
 from vesselmpc.errors import ConfigError
 from vesselmpc.json_output import finite as strict_json_value
 from vesselmpc.paths import resolve_scenario
+from vesselmpc.scenario import toml_writer
 from vesselmpc.scenario.budget import ENV_MAX_SAMPLES
-from vesselmpc.scenario.loader import load_scenario
+from vesselmpc.scenario.loader import apply_override, load_raw, load_scenario
 from vesselmpc.sim import runner
 
 VESSELMPC = str(Path(sys.executable).with_name("vesselmpc"))
@@ -169,24 +170,29 @@ def test_reusing_out_replaces_the_previous_results_as_a_whole(
 # -- values that would hang or be silently changed ----------------------------------------
 
 @pytest.mark.parametrize("assignment, field, problem", [
-    ("scenario.duration=0.001", "scenario.duration",
+    ("scenario.duration=0.001", None,
      "0.001 s is shorter than one controller step (controller.horizon.sample_time = 5 s), "
      "so nothing would be simulated"),
     ("controller.horizon.sample_time=1e6", "scenario.duration",
      "1000 s is shorter than one controller step (controller.horizon.sample_time = 1e+06 s)"),
-    ("scenario.duration=1e9", "scenario.duration",
+    ("scenario.duration=1e9", None,
      "the run would need 1.62e+10 samples (2e+08 controller steps of 5 s, plant step 0.1 s, "
      "over 1e+09 s), more than the limit of 5000000 (VESSELMPC_MAX_SAMPLES)"),
-    ("controller.horizon.sample_time=1e-6", "controller.horizon.sample_time",
+    ("controller.horizon.sample_time=1e-6", None,
      "the run would need 3.2e+10 samples (1e+09 controller steps of 1e-06 s"),
 ])
-def test_run_size_is_checked(assignment: str, field: str, problem: str, no_simulation: None,
-                             capsys: pytest.CaptureFixture[str]) -> None:
+def test_run_size_is_checked(assignment: str, field: str | None, problem: str,
+                             no_simulation: None, capsys: pytest.CaptureFixture[str]) -> None:
+    """An error in the field a ``--set`` gave names the option; in another, the file."""
     start = time.monotonic()
     assert main(["run", "tracking_straight", "--set", assignment]) == 2
     line = error_line(capsys)
-    assert line.startswith(f"error: {field}: {problem}"), line
-    assert line.endswith(f"(in {TRACKING})")
+    if field is None:
+        assert line.startswith(f"error: --set {assignment}: {problem}"), line
+        assert "(in " not in line
+    else:
+        assert line.startswith(f"error: {field}: {problem}"), line
+        assert line.endswith(f"(in {TRACKING})")
     assert time.monotonic() - start < 10.0
 
 
@@ -213,18 +219,54 @@ def test_the_sample_limit_is_configurable(monkeypatch: pytest.MonkeyPatch) -> No
      "(240000; the vessel's value when not set)"),
 ])
 def test_messages_name_the_scenario_field_and_the_file(
-        assignment: str, expected: str, no_simulation: None,
+        assignment: str, expected: str, no_simulation: None, tmp_path: Path,
         capsys: pytest.CaptureFixture[str]) -> None:
+    """The same value in the file names the field and the file; given with ``--set``,
+    the option."""
+    data = load_raw(DISTURBED)
+    apply_override(data, assignment)
+    path = tmp_path / "s.toml"
+    path.write_text(toml_writer.dumps(data))
+    assert main(["run", str(path)]) == 2
+    assert error_line(capsys) == f"{expected} (in {path})"
     assert main(["run", "tracking_straight_disturbed", "--set", assignment]) == 2
-    assert error_line(capsys) == f"{expected} (in {DISTURBED})"
+    field = expected.removeprefix("error: ").split(": ", 1)[0]
+    assert error_line(capsys) == expected.replace(f"error: {field}:",
+                                                  f"error: --set {assignment}:")
+
+
+@pytest.mark.parametrize("scenario, assignment, expected", [
+    ("tracking_straight", "controller.horizn=20", "error: --set controller.horizn=20: unknown "
+     "key controller.horizn (not part of the scenario schema; did you mean horizon?)"),
+    ("headon_circle", "reference.initial.surge=12", "error: --set reference.initial.surge=12: "
+     "12 m/s is above the top speed of abdelaal2018 (11.2 m/s); speeds are in m/s (12 kn "
+     "would be 6.17 m/s)"),
+])
+def test_a_set_error_is_one_line_naming_the_option(
+        scenario: str, assignment: str, expected: str, no_simulation: None,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", scenario, "--set", assignment, "--no-plots"]) == 2
+    assert error_line(capsys) == expected
+
+
+def test_a_set_typo_from_the_command_line_exits_2_with_one_error_line() -> None:
+    proc = subprocess.run([VESSELMPC, "run", "tracking_straight", "--set",
+                           "controller.horizn=20", "--no-plots"], check=False,
+                          capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.strip().splitlines() == [
+        "error: --set controller.horizn=20: unknown key controller.horizn (not part of the "
+        "scenario schema; did you mean horizon?)"]
 
 
 def test_a_zero_hard_penalty_is_an_error_line(no_simulation: None,
                                              capsys: pytest.CaptureFixture[str]) -> None:
     """``collision.hard_penalty`` has one bound (> 0) for files and code alike."""
     assert main(["run", "headon_circle", "--set", "collision.hard_penalty=0"]) == 2
-    assert error_line(capsys) == ("error: collision.hard_penalty: Input should be greater "
-                                  f"than 0 (in {resolve_scenario('headon_circle')})")
+    assert error_line(capsys) == ("error: --set collision.hard_penalty=0: Input should be "
+                                  "greater than 0")
 
 
 def test_json_output_never_holds_infinity() -> None:

@@ -64,3 +64,13 @@ def test_the_planner_section_defaults_are_the_runtime_defaults() -> None:
     built, code = planner_settings(PlannerConfig()), PlannerSettings()
     for f in dataclasses.fields(PlannerSettings):
         assert getattr(built, f.name) == pytest.approx(getattr(code, f.name)), f.name
+
+
+def test_an_offset_in_degrees_given_in_code_points_to_its_deg_field() -> None:
+    from vesselmpc.errors import ConfigError
+
+    with pytest.raises(ConfigError) as err:
+        PlannerSettings(min_give_way_offset=30.0)
+    assert str(err.value) == ("collision.planner.min_give_way_offset: 30 rad is outside ±2π: "
+                              "radians here; did you mean collision.planner."
+                              "min_give_way_offset_deg = 30?")

@@ -144,9 +144,11 @@ def test_overrides(tmp_path: Path) -> None:
     assert scenario.controller.observer.enabled is False
     assert scenario.targets[0].speed == 4.5
     assert scenario.environment.bias is not None
-    with pytest.raises(ConfigError, match=r"controller\.observer\.enabeld: unknown key"):
+    with pytest.raises(ConfigError, match=r"^--set controller\.observer\.enabeld=false: "
+                       r"unknown key controller\.observer\.enabeld .*did you mean enabled\?"):
         load_scenario(path, ["controller.observer.enabeld=false"])
-    with pytest.raises(ConfigError, match=r"targets\.3: index 3 out of range"):
+    with pytest.raises(ConfigError, match=r"^--set targets\.3\.speed=1: targets\.3: index 3 "
+                       r"out of range"):
         load_scenario(path, ["targets.3.speed=1"])
     with pytest.raises(ConfigError, match=r"expected key\.path=value"):
         apply_override({}, "controller.observer.enabled")

@@ -68,3 +68,10 @@ def test_manoeuvres_only_for_constant_velocity_targets() -> None:
     path = WaypointReference([[0.0, 0.0], [1000.0, 0.0]], 5.0, get_vessel("abdelaal2018"))
     with pytest.raises(ConfigError, match=r"target\.manoeuvres"):
         TargetShip("T", 32.0, 9.0, None, path=path, manoeuvres=(Manoeuvre(10.0),))
+
+
+def test_a_course_change_in_degrees_is_refused() -> None:
+    from vesselmpc.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"^manoeuvre\.course_change: 90 rad is outside ±2π"):
+        Manoeuvre(60.0, course_change=90.0)
