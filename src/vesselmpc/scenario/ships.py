@@ -146,7 +146,8 @@ class VirtualVesselReference(Strict):
 
 class WaypointsReference(Strict):
     """Straight legs between ``waypoints`` ([north, east] m; or ``waypoints_deg``,
-    [lat, lon] deg, with ``[origin]``) at ``speed`` (m/s)."""
+    [lat, lon] deg, with ``[origin]``) at ``speed`` (m/s, at most the own vessel's top
+    speed: the steady surge speed at ``controller.limits.tau_u_max``)."""
 
     type: Literal["waypoints"]
     waypoints: Annotated[list[Vector2], Field(min_length=2)]
