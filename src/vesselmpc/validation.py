@@ -172,7 +172,14 @@ def _report(model: type[BaseModel], item: Mapping[str, Any], root: str, schema: 
         return field, "required field is missing"
     if item["type"] == "float_parsing" and isinstance(item.get("input"), str):
         return field, _not_a_number(field, item["input"])
-    return field, str(item["msg"]).removeprefix("Value error, ")
+    text = str(item["msg"]).removeprefix("Value error, ")
+    named = _NAMED.match(text) if field == root else None
+    if named:  # a check across sections names its field first: "own_ship.vessel: ..."
+        return named.group(1), named.group(2)
+    return field, text
+
+
+_NAMED = re.compile(r"^([A-Za-z_]\w*(?:\.\w+)*): (.+)$", re.DOTALL)
 
 
 _KNOTS = re.compile(r"^\s*([-+]?\d+(?:\.\d*)?|[-+]?\.\d+)\s*(?:kn|kt|kts|knots?)\s*$",

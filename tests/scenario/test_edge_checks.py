@@ -171,3 +171,15 @@ def test_a_generator_own_speed_above_the_top_speed_is_refused() -> None:
         validate_campaign_spec(data, "c.toml")
     assert str(err.value) == (f"generator.own_speed: 12 m/s is above {TOP_SPEED} (12 kn would "
                               "be 6.17 m/s) (in c.toml)")
+
+
+def test_a_check_across_sections_names_its_field_and_the_option(tmp_path: Path) -> None:
+    path = write(tmp_path, WAYPOINTS + "[own_ship]\nvessel = 'abdelaal2018_ful'\n")
+    with pytest.raises(ConfigError) as err:
+        load_scenario(path)
+    assert str(err.value).startswith("own_ship.vessel: unknown vessel 'abdelaal2018_ful' "
+                                     "(did you mean abdelaal2018_full?); choose one of")
+    with pytest.raises(ConfigError) as err:
+        load_scenario(write(tmp_path, WAYPOINTS), ["own_ship.vessel=abdelaal2018_ful"])
+    assert err.value.field == "--set own_ship.vessel=abdelaal2018_ful"
+    assert err.value.problem.startswith("unknown vessel 'abdelaal2018_ful' (did you mean")

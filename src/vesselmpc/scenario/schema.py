@@ -15,6 +15,7 @@ This module holds the top level (:class:`Scenario`, ``[scenario]``, ``[origin]``
 
 from __future__ import annotations
 
+import difflib
 from typing import Annotated, Any
 
 from pydantic import Field, model_validator
@@ -114,8 +115,10 @@ class Scenario(Strict):
         uses += [(f"targets.{i}.vessel", t.vessel) for i, t in enumerate(self.targets)]
         for where, name in uses:
             if name is not None and name not in known:
-                raise ValueError(f"{where}: unknown vessel {name!r}; choose one of {known} "
-                                 "or define it under [vessels.NAME]")
+                close = difflib.get_close_matches(name, known, n=1)
+                hint = f" (did you mean {close[0]}?)" if close else ""
+                raise ValueError(f"{where}: unknown vessel {name!r}{hint}; choose one of "
+                                 f"{known} or define it under [vessels.NAME]")
         obs = self.controller.observer
         if self.sensors.force and obs.enabled and obs.type == "discrete":
             raise ValueError("sensors.force: the discrete observer is updated by the "
