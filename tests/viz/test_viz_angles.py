@@ -43,18 +43,6 @@ def _southbound_record() -> SimulationRecord:
     return build_record("southbound", _states(fine_t, psi, u, v), fine_t, [], None, None, None)
 
 
-@pytest.fixture
-def saved(monkeypatch: pytest.MonkeyPatch) -> list[Figure]:
-    figures: list[Figure] = []
-
-    def keep(fig: Figure, path: Path) -> Path:
-        figures.append(fig)
-        return path
-
-    monkeypatch.setattr(style, "save", keep)
-    return figures
-
-
 def _panel(fig: Figure, word: str) -> Axes:
     return next(ax for ax in fig.axes if ax.get_ylabel().startswith(word))
 

@@ -21,7 +21,7 @@ from viz_records import LABELS, _own_path, _target, build_record
 
 from vesselmpc.colav.domains import Domain
 from vesselmpc.sim.recording import SimulationRecord
-from vesselmpc.viz import style, timeseries
+from vesselmpc.viz import timeseries
 from vesselmpc.viz.trajectory import encounter_figure, trajectory_figure
 
 
@@ -93,19 +93,6 @@ def _tick_overlaps(axis: Axis, renderer: Any) -> list[str]:
     return [f"ticks {a.get_text()!r} on {b.get_text()!r}"
             for (a, p), (b, q) in itertools.combinations(zip(shown, boxes, strict=True), 2)
             if p.overlaps(q)]
-
-
-@pytest.fixture
-def saved(monkeypatch: pytest.MonkeyPatch) -> list[Figure]:
-    """The figures the plotting functions save (captured instead of written)."""
-    figures: list[Figure] = []
-
-    def keep(fig: Figure, path: Path) -> Path:
-        figures.append(fig)
-        return path
-
-    monkeypatch.setattr(style, "save", keep)
-    return figures
 
 
 @pytest.mark.parametrize("duration", [60.0, 900.0, 30000.0])
