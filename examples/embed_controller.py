@@ -1,64 +1,71 @@
-"""Embed the vesselmpc controller step in your own control loop.
+"""Embed the vesselmpc controller step in your own control loop (public API only).
 
-The loop below is yours: replace ``measure()`` and ``apply()`` with your ship's
-navigation system and actuators. vesselmpc provides the optimal control problem, the
-solver, the disturbance observer and, optionally, collision avoidance.
+The loop below is yours: replace the stand-in ship (``vesselmpc.Plant``) with your
+navigation system and actuators, and the target below with your AIS or radar tracks.
+vesselmpc provides the whole collision-avoidance controller: the disturbance
+observer, the COLREGs planner, the NMPC with its solver and checks, built from one
+configuration with the defaults every scenario file gets (docs/api.md).
 
 Run: ``python examples/embed_controller.py``
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from vesselmpc.colav.domains import Domain, DomainShape
-from vesselmpc.colav.track import TargetTrack
-from vesselmpc.control.backends import make_backend
-from vesselmpc.control.controller import NMPCController
-from vesselmpc.control.ocp import CollisionSettings, Horizon, OcpDescription
-from vesselmpc.guidance import WaypointReference
-from vesselmpc.models import VesselModel, get_vessel
-from vesselmpc.observers import ContinuousNDO
-from vesselmpc.planning.slots import CollisionAvoidance
+import vesselmpc
 
-# 1. The prediction model and the problem (SI units, radians, NED).
-vessel = get_vessel("abdelaal2018")
-description = OcpDescription(
-    vessel=vessel, limits=vessel.limits, horizon=Horizon(steps=40, sample_time=5.0),
-    collision=CollisionSettings(domain=DomainShape.CIRCLE, max_targets=2))
+# 1. The configuration: a scenario, here as a dict (a TOML file or the name of a
+#    shipped scenario work too). SI units; degrees only in fields named *_deg.
+#    [[targets]] declares the ships the COLREGs planner knows, by id; the controller
+#    does not use their positions: the tracks come with each step.
+config = vesselmpc.load_scenario({
+    "scenario": {"name": "embedded", "duration": 700.0},
+    "own_ship": {"vessel": "abdelaal2018", "domain": {"radius": 40.0},
+                 "initial": {"north": 0.0, "east": -30.0, "heading_deg": 0.0,
+                             "surge": 5.0}},
+    "reference": {"type": "waypoints", "speed": 5.0,
+                  "waypoints": [[0.0, 0.0], [3000.0, 0.0], [3000.0, 3000.0]]},
+    # unknown to the controller: the observer estimates it (the stand-in ship has it)
+    "environment": {"bias": {"type": "constant", "value": [8e3, -5e3, 2e3]}},
+    "collision": {"domain": "circle", "safety_distance": 20.0},
+    "targets": [{"id": "T1", "north": 2500.0, "east": 0.0, "course_deg": 180.0,
+                 "speed": 4.0}],
+})
 
-# 2. A solver (generated once, then cached on disk), a reference and an observer.
-backend = make_backend("acados", description)
-reference = WaypointReference([(0.0, 0.0), (3000.0, 0.0), (3000.0, 3000.0)], speed=5.0,
-                              vessel=vessel)
-observer = ContinuousNDO(VesselModel(vessel), K_w=0.1)
-# own ship's domain: a 40 m circle; 20 m more between the domains (R = 100 m, Table 7.1)
-avoidance = CollisionAvoidance(description, Domain.circle(40.0), safety_distance=20.0)
-controller = NMPCController(description, backend, reference, observer=observer,
-                            planner=avoidance)
+# 2. The controller (the solver is generated once, then cached on disk) and, for this
+#    example only, a stand-in ship: the configuration's plant and environment.
+controller = vesselmpc.Controller(config)
+ship = vesselmpc.Plant(config)
 
-# 3. Your loop. Here a stand-in ship (the same model, with a current-like bias).
-plant = VesselModel(vessel).fine_grid_integrator(0.1, 50)
-x = np.array([0.0, -30.0, 0.0, 5.0, 0.0, 0.0])  # north, east, heading, u, v, r
-w = np.zeros(10)
-w[:3] = [8e3, -5e3, 2e3]  # unknown to the controller: the observer estimates it
-# a target on the reciprocal course, as AIS/radar report it (its domain: a 40 m circle)
-target = TargetTrack("T1", position=[2500.0, 0.0], velocity=[-4.0, 0.0], heading=np.pi,
-                     length=32.0, beam=9.0, domain=Domain.circle(40.0))
-
-for k in range(120):
-    t = 5.0 * k
-    target_now = target.advanced(t)  # the report at t
-    # observer update, targets to the planner, parameters, solve, checks
-    step = controller.step(t, x, targets=[target_now])
-    tau = step.tau  # [surge force N, yaw moment N·m], always within bounds
-    if step.fallback:
-        print(f"t = {t:5.0f} s: solver failed ({step.solution.message}), previous plan used")
-    X = np.asarray(plant(x, np.tile(tau[:, None], (1, 50)), np.tile(w[:, None], (1, 50))))
-    x = X[:, -1]  # "measure" the ship after 5 s
+# 3. Your loop, every controller.sample_time (5 s).
+situation = "safe"
+for k in range(int(config.scenario.duration / controller.sample_time)):
+    t = controller.sample_time * k
+    x = ship.state  # measured [north, east, heading, u, v, r]: m, rad, m/s, rad/s
+    # the head-on target as AIS reports it at t (its domain: a 40 m circle)
+    target = vesselmpc.TargetTrack("T1", position=[2500.0 - 4.0 * t, 0.0],
+                                   velocity=[-4.0, 0.0], heading=math.pi,
+                                   domain=vesselmpc.Domain.circle(40.0))
+    result = controller.step(t, x, [target])  # observer, planner, NMPC, checks
+    if result.status is not vesselmpc.StepStatus.OK:
+        print(f"t = {t:5.0f} s: {result.status.value}: {result.message}")
+    segment = ship.advance(result.command)  # [tau_u N, tau_r N·m], within bounds
+    # between two steps, the position fixes at 2 Hz feed the observer
+    controller.measure(segment.t[5::5], segment.x[5::5])
+    decision = result.plan.decision
+    if decision is not None and decision.situations["T1"] != situation:
+        situation = decision.situations["T1"]
+        print(f"t = {t:5.0f} s: T1 {situation}: {decision.reason}")
     if k % 20 == 0:
-        d = np.hypot(*(x[:2] - target_now.position))
-        print(f"t = {t:5.0f} s  pos = ({x[0]:7.1f}, {x[1]:7.1f}) m  tau = "
-              f"({tau[0] / 1e3:6.1f} kN, {tau[1] / 1e3:6.1f} kN·m)  b_hat = "
-              f"{np.round(step.b_hat / 1e3, 2)} kN  solve {step.solution.solve_time * 1e3:.2f} ms"
-              f"  range to T1 {d:6.0f} m  {avoidance.state.situations[0].value}")
+        b_hat = np.round(result.disturbance / 1e3, 2)
+        d = np.hypot(*(x[:2] - target.position))
+        print(f"t = {t:5.0f} s  pos = ({x[0]:7.1f}, {x[1]:7.1f}) m  command = "
+              f"({result.command[0] / 1e3:6.1f} kN, {result.command[1] / 1e3:6.1f} kN·m)  "
+              f"b_hat = {b_hat} kN  range to T1 {d:6.0f} m  T1 {situation}")
+
+counts = controller.counts()
+print(f"{counts.steps} steps, {counts.failures} failed solves, "
+      f"{counts.solver_messages} solver messages (kept in controller.solver_output)")

@@ -10,19 +10,15 @@ import numpy as np
 
 from vesselmpc.ais.link import AisLink, HeardTarget, seen_targets
 from vesselmpc.ais.replay import RecordedTarget
-from vesselmpc.colav.track import TargetTrack
 from vesselmpc.conventions import FloatArray, StateIndex
-from vesselmpc.planning.chart_slots import ChartSlots
 from vesselmpc.planning.planner import ScenarioPlanner
 from vesselmpc.planning.slots import SITUATION_CODES, SITUATION_LABELS
-from vesselmpc.scenario.chart import scenario_field
 from vesselmpc.scenario.schema import Scenario
 from vesselmpc.scenario.vessels import own_vessel
 from vesselmpc.sim import build
-from vesselmpc.sim.controlled_target import ControlledTarget
-from vesselmpc.sim.planning_setup import build_planning
 from vesselmpc.sim.recording import SimulationRecord, TargetInfo, label_codes
-from vesselmpc.targets.motion import TargetShip
+from vesselmpc.sim.ship_controller import Controller
+from vesselmpc.sim.world import Plant
 
 Progress = Callable[[int, int], None]
 
@@ -87,32 +83,20 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
             simulation repeats to the bit whatever the machine's load (docs/determinism.md).
     """
     backend_name = backend or scenario.controller.backend
-    description = build.build_description(scenario)
-    reference = build.build_reference(scenario)
-    observer = build.build_observer(scenario)
-    plant = build.build_plant(scenario)
-    sim = plant.simulator
-    targets: Sequence[TargetShip | ControlledTarget | RecordedTarget] = (
-        build.build_targets(scenario, backend_name) if traffic is None else traffic.targets)
-    avoidance = build.build_collision_avoidance(scenario, description)
-    own_domain = build.own_domain(scenario)
-    # planned mode: the COLREGs planner hands the NMPC a modified reference
-    planning = build_planning(scenario, own_vessel(scenario), reference, targets)
-    followed = reference if planning is None else planning.reference
-    field = scenario_field(scenario)
-    charted = None
-    if field is not None and avoidance is not None and scenario.chart is not None:
-        charted = ChartSlots(avoidance, description, field, scenario.chart.reach_m)
-    controller = build.build_controller(scenario, description, backend_name, followed,
-                                        observer, avoidance if charted is None else charted,
-                                        wall_clock_deadlines=wall_clock_deadlines)
-    controlled = [tgt for tgt in targets if isinstance(tgt, ControlledTarget)]
+    world = Plant(scenario, backend_name, None if traffic is None else traffic.targets,
+                  capture_output=False)  # the caller captures (vesselmpc run)
+    sim = world.simulator
+    targets = world.targets
+    # the controller side: observer, NMPC, the COLREGs planner (planned mode), the chart
+    ctl = Controller(scenario, backend_name, targets, wall_clock_deadlines=wall_clock_deadlines,
+                     capture_output=False)  # the caller captures (vesselmpc run)
+    description, reference, avoidance = ctl.description, ctl.reference, ctl.avoidance
+    planning, charted = ctl.planning, ctl.charted
     link: Traffic | AisLink | None = traffic
     if traffic is None and avoidance is not None:
         link = build.build_link(scenario, targets)
     inflation = None if scenario.target_link is None else scenario.target_link.inflation()
     obs_cfg = scenario.controller.observer
-    fine_feed = observer is not None and obs_cfg.type == "continuous"
     feed_every = max(1, round(obs_cfg.measurement_interval / sim.dt))
     # What the controller and observer get: the measured state (the plant's own, or the
     # navigation filter's under sensor noise) and the commanded input; the delivered
@@ -147,26 +131,11 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
             reports = [by_id[tg.id].reports if tg.id in by_id else 0 for tg in targets]
             seen = seen_targets(heard, targets, inflation)
         else:
-            seen = [tgt.track(t) for tgt in targets] if avoidance is not None else []
+            seen = world.tracks()
         if reporter is not None:  # what ARPA/AIS report, with their errors
             seen = [reporter.report(t, track) for track in seen]
-        if planning is not None:  # the planner sees what the controller sees
-            by_seen = {tr.id: tr for tr in seen}
-            rows = np.array([_planner_row(by_seen.get(tg.id), i)
-                             for i, tg in enumerate(targets)]).reshape(len(targets), 5)
-            if planning.plan(t, measured, rows):
-                # a new manoeuvre: the NMPC's iterate starts from it (its hard
-                # domain rows are then linearised on the side the planner chose)
-                controller.restart_from_reference()
-        step = controller.step(t, measured, targets=seen)
-        if charted is not None:
-            charted.observe(t, step.solution.X, not step.fallback)
-        if controlled:  # they act on the state at t too, then sail with us
-            own_track = TargetTrack.from_vessel_state("own ship", x, plant.spec.geometry.length,
-                                                      plant.spec.geometry.beam, own_domain)
-            for tgt in controlled:
-                tgt.step(t, own_track, ts)
-        segment = sim.advance(step.tau, ts)
+        step = ctl.advance(t, measured, seen)  # the planner sees what the NMPC sees
+        segment = world.advance(step.tau, ts)
         idx = np.arange(feed_every, len(segment.t), feed_every)
         if idx.size == 0 or idx[-1] != len(segment.t) - 1:
             idx = np.append(idx, len(segment.t) - 1)
@@ -175,12 +144,11 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
             navigation.filter.bias = step.b_hat
         feed_x = segment.x[idx] if navigation is None else navigation.follow(
             segment.t, segment.x, idx, step.tau)
-        if fine_feed and observer is not None:
-            # a force sensor's reading averaged over each feed interval
-            applied = (np.array([segment.tau[a:b].mean(axis=0) for a, b in
-                                 zip(np.concatenate([[0], idx[:-1]]), idx, strict=True)])
-                       if sensors.force else np.tile(step.tau, (idx.size, 1)))
-            observer.update_many(segment.t[idx], feed_x, applied)
+        # a force sensor's reading averaged over each feed interval
+        applied = (np.array([segment.tau[a:b].mean(axis=0) for a, b in
+                             zip(np.concatenate([[0], idx[:-1]]), idx, strict=True)])
+                   if sensors.force else None)
+        ctl.measure(segment.t[idx], feed_x, applied)
         log.t.append(t)
         log.x.append(x)
         log.x_ref.append(reference.states(np.array([t]))[0])
@@ -225,6 +193,7 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
             progress(k + 1, n_steps)
 
     fine_t = np.concatenate(log.fine_t)
+    own_domain = build.own_domain(scenario)
     targets_fine = (np.stack([tgt.kinematics(fine_t) for tgt in targets]) if targets
                     else np.zeros((0, fine_t.size, 5)))
     t_arr = np.array(log.t)
@@ -263,8 +232,8 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
         fine_w=np.concatenate(log.fine_w), targets_fine=targets_fine, sample_time=ts,
         limits={"tau_u_min": limits.tau_u_min, "tau_u_max": limits.tau_u_max,
                 "tau_r_min": limits.tau_r_min, "tau_r_max": limits.tau_r_max},
-        own={"vessel": scenario.own_ship.vessel, "plant": plant.spec.name,
-             "length": plant.spec.geometry.length, "beam": plant.spec.geometry.beam,
+        own={"vessel": scenario.own_ship.vessel, "plant": world.spec.name,
+             "length": world.spec.geometry.length, "beam": world.spec.geometry.beam,
              "domain": None if own_domain is None else own_domain.as_dict()},
         targets=[TargetInfo(id=tg.id, length=tg.length, beam=tg.beam,
                             domain=tg.domain)
@@ -278,17 +247,6 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
         chart={} if charted is None else {"obstacle_escape_steps": charted.escape_steps,
                                           "obstacle_escape_stages": charted.escape_stages},
     )
-
-
-_FAR = 1e6  # m: where the planner is told a target not heard (yet) is
-
-
-def _planner_row(track: TargetTrack | None, i: int) -> list[float]:
-    """A target's ``[north, east, v_north, v_east, heading]`` for the planner; one not
-    heard (yet) through the AIS link is parked far away at rest (labelled safe)."""
-    if track is None:
-        return [_FAR * (i + 1), _FAR, 0.0, 0.0, 0.0]
-    return [*track.position, *track.velocity, track.heading]
 
 
 def _planner_log(planner: ScenarioPlanner) -> dict[str, Any]:
