@@ -58,7 +58,7 @@ for k in range(int(config.scenario.duration / controller.sample_time)):
     decision = result.plan.decision
     if decision is not None and decision.situations["T1"] != situation:
         situation = decision.situations["T1"]
-        print(f"t = {t:5.0f} s: T1 {situation}: {decision.reason}")
+        print(f"t = {t:5.0f} s: T1 now {situation}; the planner: {decision.reason}")
     if k % 20 == 0:
         b_hat = np.round(result.disturbance / 1e3, 2)
         d = np.hypot(*(x[:2] - target.position))
