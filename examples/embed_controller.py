@@ -19,8 +19,8 @@ import vesselmpc
 
 # 1. The configuration: a scenario, here as a dict (a TOML file or the name of a
 #    shipped scenario work too). SI units; degrees only in fields named *_deg.
-#    [[targets]] declares the ships the COLREGs planner knows, by id; the controller
-#    does not use their positions: the tracks come with each step.
+#    No [[targets]]: the tracks come with each step, and the COLREGs planner takes
+#    up every new id (collision.max_targets: how many the NMPC keeps at once).
 config = vesselmpc.load_scenario({
     "scenario": {"name": "embedded", "duration": 700.0},
     "own_ship": {"vessel": "abdelaal2018", "domain": {"radius": 40.0},
@@ -31,8 +31,6 @@ config = vesselmpc.load_scenario({
     # unknown to the controller: the observer estimates it (the stand-in ship has it)
     "environment": {"bias": {"type": "constant", "value": [8e3, -5e3, 2e3]}},
     "collision": {"domain": "circle", "safety_distance": 20.0},
-    "targets": [{"id": "T1", "north": 2500.0, "east": 0.0, "course_deg": 180.0,
-                 "speed": 4.0}],
 })
 
 # 2. The controller (the solver is generated once, then cached on disk) and, for this

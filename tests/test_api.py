@@ -60,11 +60,13 @@ def test_load_scenario_sources(tmp_path: Path) -> None:
     assert err.value.field.startswith("controller.horizon")
 
 
-def _embedded(scenario: vesselmpc.Scenario, steps: int
+def _embedded(scenario: vesselmpc.Scenario, steps: int,
+              config: vesselmpc.Scenario | None = None
               ) -> tuple[np.ndarray, np.ndarray, list[vesselmpc.StepResult]]:
-    """A user's loop: the controller against the scenario's own plant, the observer
-    fed every ``measurement_interval`` s as ``vesselmpc run`` feeds it."""
-    controller = vesselmpc.Controller(scenario)
+    """A user's loop: the controller (of ``config``, default the scenario) against the
+    scenario's own plant, the observer fed every ``measurement_interval`` s as
+    ``vesselmpc run`` feeds it."""
+    controller = vesselmpc.Controller(scenario if config is None else config)
     plant = vesselmpc.Plant(scenario)
     every = round(scenario.controller.observer.measurement_interval / scenario.plant.dt)
     xs, taus, results = [], [], []
@@ -106,6 +108,23 @@ def test_embedding_matches_run(name: str, duration: float,
     if planned:
         assert last.plan.decision is not None
         assert set(last.plan.decision.situations) == {"T1", "T2", "T3"}
+
+
+@pytest.mark.acados
+def test_targets_first_seen_in_a_step_are_planned_for() -> None:
+    """A configuration without ``[[targets]]``: the planner takes each new track id
+    as a known target, and acts as with the targets declared (their domains are
+    the own ship's, as the tracks' are)."""
+    scenario = vesselmpc.load_scenario("multi_target", ["scenario.duration=100"])
+    data = scenario.model_dump(mode="json", exclude_unset=True)
+    del data["targets"]
+    config = vesselmpc.load_scenario(data)
+    x_declared, tau_declared, _ = _embedded(scenario, 20)
+    x, tau, results = _embedded(scenario, 20, config)
+    np.testing.assert_array_equal(x, x_declared)
+    np.testing.assert_array_equal(tau, tau_declared)
+    decision = results[-1].plan.decision
+    assert decision is not None and set(decision.situations) == {"T1", "T2", "T3"}
 
 
 @pytest.mark.acados

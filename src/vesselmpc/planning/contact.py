@@ -45,6 +45,13 @@ class DomainSet:
                          axes=self.axes[index], safety_distance=self.safety_distance,
                          margin=self.margin)
 
+    def with_target(self, radius: float, axes: tuple[float, float]) -> DomainSet:
+        """These domains and one more target's (radius, or semi-axes for ellipses, m)."""
+        return DomainSet(ellipse=self.ellipse, own_radius=self.own_radius,
+                         own_axes=self.own_axes, radii=np.append(self.radii, radius),
+                         axes=np.vstack([self.axes, np.asarray(axes, dtype=float)]),
+                         safety_distance=self.safety_distance, margin=self.margin)
+
     def mean_contact(self) -> FloatArray:
         """A representative contact distance per target, ``(K,)`` m (used for release)."""
         if not self.ellipse:

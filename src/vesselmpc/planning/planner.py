@@ -92,11 +92,7 @@ class ScenarioPlanner:
         if not ellipse and own_radius is None:
             raise ConfigError("own_ship.domain", "give a radius or semi-axes")
         for i, tg in enumerate(self.targets):
-            if ellipse and (tg.semi_major is None or tg.semi_minor is None):
-                raise ConfigError(f"targets.{i}.domain.semi_major",
-                                  "required for elliptical domains")
-            if not ellipse and tg.radius is None:
-                raise ConfigError(f"targets.{i}.domain.radius", "required for circular domains")
+            _check_domain(f"targets.{i}", tg, ellipse)
         margin = None
         if robust is not None and robust.enabled:
             times = np.arange(self.settings.steps + 1, dtype=float) * self.settings.time_step
@@ -127,6 +123,20 @@ class ScenarioPlanner:
         """Per target: the ``(time, label)`` changes of the planner's labels."""
         return {tg.id: list(lab.history) for tg, lab in zip(self.targets, self._labels,
                                                            strict=True)}
+
+    def add_target(self, target: PlannerTarget) -> None:
+        """Plan for one more target from the next :meth:`plan` on (a ship first seen
+        during the run); its row follows the others'. Its label starts safe."""
+        if any(tg.id == target.id for tg in self.targets):
+            raise ConfigError(f"targets.{target.id}", "is known to the planner already")
+        _check_domain(f"targets.{target.id}", target, self.domains.ellipse)
+        self.targets.append(target)
+        self.domains = self.domains.with_target(
+            float(target.radius or 0.0),
+            (float(target.semi_major or 0.0), float(target.semi_minor or 0.0)))
+        self._labels.append(Label())  # the floors share this list
+        self._motion.add()
+        self._floors.set_domains(self.domains)
 
     def plan(self, t: float, own_state: FloatArray, target_rows: FloatArray) -> Decision:
         """Decide at time ``t`` (s) from own state ``[x, y, psi, u, v, r]`` and target rows
@@ -364,6 +374,14 @@ class ScenarioPlanner:
                         rows[scen.owner[hyp], 2:4], release[scen.owner[hyp]],
                         floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx])
         return self._geometry(pred, scen, rows)
+
+
+def _check_domain(where: str, target: PlannerTarget, ellipse: bool) -> None:
+    """A target's domain has the sizes of the run's shape (``where``: its field)."""
+    if ellipse and (target.semi_major is None or target.semi_minor is None):
+        raise ConfigError(f"{where}.domain.semi_major", "required for elliptical domains")
+    if not ellipse and target.radius is None:
+        raise ConfigError(f"{where}.domain.radius", "required for circular domains")
 
 
 def _rows(pred: Prediction, first: int, count: int) -> Prediction:

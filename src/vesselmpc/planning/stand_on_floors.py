@@ -38,6 +38,10 @@ class StandOnFloors:
         self._floors: dict[tuple[object, ...], FloatArray] = {}
         self._released: dict[tuple[int, ...], BoolArray] = {}
 
+    def set_domains(self, domains: DomainSet) -> None:
+        """The targets' domains from now on (a target added)."""
+        self._domains = domains
+
     def new_step(self, settings: PlannerSettings) -> None:
         """Forget the floors and releases computed so far; judge by ``settings``."""
         self._settings = settings

@@ -155,6 +155,11 @@ class TargetMotion:
         self._hist = [_History() for _ in range(n)]
         self.manoeuvres: list[Manoeuvre] = [Manoeuvre() for _ in range(n)]
 
+    def add(self) -> None:
+        """One more target, with no reports yet (its rows follow the others')."""
+        self._hist.append(_History())
+        self.manoeuvres.append(Manoeuvre())
+
     def observe(self, t: float, rows: ArrayLike) -> list[Manoeuvre]:
         """Take the reports ``[north, east, v_north, v_east, heading]`` (one per target)
         at time ``t`` (s) and return every target's estimated manoeuvre."""

@@ -22,8 +22,10 @@ from vesselmpc.control.controller import NMPCController
 from vesselmpc.control.ocp import OcpDescription
 from vesselmpc.control.result import ControlStep
 from vesselmpc.conventions import FloatArray
+from vesselmpc.errors import ConfigError
 from vesselmpc.guidance.base import Reference
 from vesselmpc.planning.chart_slots import ChartSlots
+from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
 from vesselmpc.planning.slots import CollisionAvoidance
 from vesselmpc.scenario.chart import scenario_field
 from vesselmpc.scenario.schema import Scenario
@@ -65,8 +67,8 @@ class Controller:
 
     Args:
         scenario: a validated scenario (:func:`vesselmpc.load_scenario`); its
-            ``[[targets]]`` are the targets the COLREGs planner knows (by id), its
-            ``scenario`` section is not used.
+            ``[[targets]]`` (if any) are the targets the COLREGs planner knows from
+            the start (by id; a track of a new id joins them at its first step).
         backend: solver backend name (default: ``controller.backend``).
         targets: the planner's targets (id and domain) in place of the scenario's
             (the closed loop's, e.g. those of an AIS recording).
@@ -114,6 +116,7 @@ class Controller:
             self.avoidance if self.charted is None else self.charted,
             wall_clock_deadlines=wall_clock_deadlines)
         self._ids = [tg.id for tg in known]
+        self._known = set(self._ids)
         # the continuous observer integrates on measurements between the steps too
         self._fine = observer if scenario.controller.observer.type == "continuous" else None
         self._last_command = np.zeros(2)
@@ -133,9 +136,13 @@ class Controller:
     def advance(self, t: float, measured: FloatArray,
                 tracks: Sequence[TargetTrack]) -> ControlStep:
         """One step without capturing the solvers' output: the planner (planned mode)
-        sees ``tracks`` (the known targets by id; one not heard is parked far away),
-        then the NMPC solves. The closed loop's step; see :meth:`step`."""
+        sees ``tracks`` (by id: a known target not heard is parked far away, a track
+        of a new id becomes a known target from now on), then the NMPC solves. The
+        closed loop's step; see :meth:`step`."""
         if self.planning is not None:
+            for tr in tracks:
+                if tr.id not in self._known:
+                    self._learn(self.planning.planner, tr)
             by_id = {tr.id: tr for tr in tracks}
             rows = np.array([_planner_row(by_id.get(tid), i)
                              for i, tid in enumerate(self._ids)]).reshape(len(self._ids), 5)
@@ -149,6 +156,16 @@ class Controller:
         self._last_command = step.tau
         self.steps += 1
         return step
+
+    def _learn(self, planner: ScenarioPlanner, track: TargetTrack) -> None:
+        """The planner plans for a target first seen now, from this step on."""
+        dom = track.domain
+        if dom is None:
+            raise ConfigError(f"targets.{track.id}.domain", "required for collision avoidance")
+        planner.add_target(PlannerTarget(track.id, dom.radius, dom.semi_major,
+                                         dom.semi_minor))
+        self._ids.append(track.id)
+        self._known.add(track.id)
 
     def measure(self, times: ArrayLike, states: ArrayLike,
                 applied: ArrayLike | None = None) -> None:
