@@ -3,6 +3,7 @@ controller against ``vesselmpc run`` of the same scenario."""
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import re
 import subprocess
@@ -28,6 +29,22 @@ def test_public_names_are_documented() -> None:
     for name in names:  # each resolves
         assert getattr(vesselmpc, name) is not None
     assert sorted(vesselmpc._PUBLIC) == sorted(set(names) - {"__version__"})
+
+
+def test_examples_use_only_the_public_api() -> None:
+    for example in sorted((ROOT / "examples").glob("*.py")):
+        tree = ast.parse(example.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                names = [node.module or ""]
+            else:
+                continue
+            inner = [n for n in names if n.startswith("vesselmpc.")]
+            assert not inner, f"{example.name} imports {inner}"
+            if isinstance(node, ast.ImportFrom) and node.module == "vesselmpc":
+                assert {a.name for a in node.names} <= set(vesselmpc.__all__)
 
 
 def test_import_is_light() -> None:
