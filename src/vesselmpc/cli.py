@@ -13,7 +13,7 @@ from vesselmpc.errors import Terminated
 
 # Module names under vesselmpc.commands, in the order of the help text.
 COMMANDS = ["listing", "run", "demo", "bench", "experiment", "plot", "animate", "report",
-            "campaign", "ais", "replay"]
+            "campaign", "ais", "replay", "chart"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -38,13 +38,14 @@ def resolve_scenario(name_or_path: str) -> Path:
 
 
 def chart_dir() -> Path:
-    """The shipped charts (GeoJSON), inside the package: ``vesselmpc/data/charts``."""
+    """The shipped charts, inside the package: ``vesselmpc/data/charts`` (GeoJSON), and
+    S-57 cells in ``enc/NAME/NAME.000`` below it."""
     return Path(__file__).resolve().parent / "data" / "charts"
 
 
 def resolve_chart(name_or_path: str, base_dir: Path | None = None) -> Path:
     """A chart file: a path (relative to ``base_dir``, e.g. the scenario's folder), or
-    the name of a shipped chart (``fjord_approach``)."""
+    the name of a shipped chart (``fjord_approach``, or the cell ``US4MD81M``)."""
     path = Path(name_or_path)
     candidates = [path] if path.is_absolute() or base_dir is None else [base_dir / path, path]
     for candidate in candidates:
@@ -54,6 +55,11 @@ def resolve_chart(name_or_path: str, base_dir: Path | None = None) -> Path:
                              else f"{name_or_path}.geojson")
     if shipped.is_file():
         return shipped
-    names = ", ".join(sorted(p.stem for p in chart_dir().glob("*.geojson"))) or "none"
+    stem = name_or_path.removesuffix(".000")
+    cell = chart_dir() / "enc" / stem / f"{stem}.000"
+    if cell.is_file():
+        return cell
+    names = ", ".join(sorted([p.stem for p in chart_dir().glob("*.geojson")]
+                             + [p.stem for p in chart_dir().glob("enc/*/*.000")])) or "none"
     raise FileNotFoundError(f"no chart file {name_or_path!r} (not a path, and not a shipped "
                             f"chart: {names})")

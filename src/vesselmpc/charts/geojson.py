@@ -47,6 +47,10 @@ def read_geojson(path: str | Path, origin: LocalFrame | None = None) -> Chart:
         document = json.loads(file.read_text())
     except OSError as exc:
         raise ConfigError(str(file), f"cannot read the chart: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(str(file), f"not a GeoJSON file: not UTF-8 text (byte "
+                          f"0x{exc.object[exc.start]:02x} at offset {exc.start}); a chart "
+                          "is GeoJSON or an S-57 base cell (.000)") from None
     except json.JSONDecodeError as exc:
         raise ConfigError(str(file), f"not valid JSON: {exc}") from None
     return chart_from_geojson(document, source=str(file), origin=origin)
@@ -208,10 +212,11 @@ def _rings(coords: Any, where: str, label: str,
 
 
 def chart_to_geojson(chart: Chart, origin: LocalFrame | None, *,
-                     descriptions: Mapping[str, str] | None = None) -> dict[str, Any]:
+                     descriptions: Mapping[str, str] | None = None,
+                     digits: int = 7) -> dict[str, Any]:
     """A GeoJSON document of ``chart``: ``[lon, lat]`` around ``origin``, or local
-    ``[north, east]`` m with ``origin=None``. Coordinates are rounded to 1e-7 deg (1 cm)
-    or 1 cm."""
+    ``[north, east]`` m with ``origin=None``. Coordinates are rounded to ``digits``
+    decimals of a degree (7: 1e-7 deg, about 1 cm), or to 1 cm."""
     descriptions = descriptions or {}
 
     def ring(coords: Any) -> list[list[float]]:
@@ -219,7 +224,7 @@ def chart_to_geojson(chart: Chart, origin: LocalFrame | None, *,
         if origin is None:
             return [[round(float(n), 2), round(float(e), 2)] for n, e in xy]
         latlon = [origin.to_geodetic(float(n), float(e)) for n, e in xy]
-        return [[round(lon, 7), round(lat, 7)] for lat, lon in latlon]
+        return [[round(lon, digits), round(lat, digits)] for lat, lon in latlon]
 
     def feature(name: str, kind: str, polygon: Polygon, depth: float | None) -> dict[str, Any]:
         props: dict[str, Any] = {"name": name, "kind": kind}

@@ -1,11 +1,14 @@
-"""The ``[chart]`` section of a scenario: GeoJSON files and obstacles written inline.
+"""The ``[chart]`` section of a scenario: GeoJSON files, S-57 cells and obstacles
+written inline.
 
 A scenario that carries it gets a :class:`~vesselmpc.charts.chart.Chart` from
 :func:`build_chart` and an :class:`~vesselmpc.charts.field.ObstacleField` from
 :func:`build_field`. Inline obstacles are closed rings in metres (``points``,
-``[north, east]``) or degrees (``latlon_deg``, ``[lat, lon]``); lat/lon data (inline or
-GeoJSON) is converted around ``origin_lat_deg`` / ``origin_lon_deg``, or around the
-origin a GeoJSON file declares.
+``[north, east]``) or degrees (``latlon_deg``, ``[lat, lon]``); lat/lon data (inline,
+GeoJSON or S-57) is converted around ``origin_lat_deg`` / ``origin_lon_deg``, or around
+the origin a GeoJSON file declares. S-57 cells (``.000``) give their hazards at
+``draught_m + under_keel_clearance_m`` within ``corridor_m`` of ``corridor_routes``
+(:mod:`vesselmpc.charts.enc`).
 """
 
 from __future__ import annotations
@@ -15,11 +18,16 @@ from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
+from shapely.geometry import LineString, Point
+from shapely.geometry.base import BaseGeometry
+from shapely.ops import unary_union
 
 from vesselmpc.charts.chart import Chart
+from vesselmpc.charts.enc import cell_chart
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.charts.geojson import read_geojson
 from vesselmpc.charts.obstacle import Obstacle, ObstacleKind, make_polygon
+from vesselmpc.charts.s57 import is_cell, read_cell
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.paths import resolve_chart
@@ -27,6 +35,8 @@ from vesselmpc.validation import Strict
 
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 Ring = Annotated[list[list[float]], Field(min_length=1)]
+Route = Annotated[list[Annotated[list[float], Field(min_length=2, max_length=2)]],
+                  Field(min_length=1)]
 
 
 class ObstacleConfig(Strict):
@@ -65,6 +75,12 @@ class ChartConfig(Strict):
     """K: half-plane slots per stage in the NMPC (docs/theory.md, "Static obstacles")."""
     reach_m: Annotated[float, Field(gt=0.0, le=5000.0, allow_inf_nan=False)] = 500.0
     """Only the buffered boundary within this distance of the predicted path is seen, m."""
+    corridor_m: Annotated[float, Field(gt=0.0, le=50_000.0, allow_inf_nan=False)] = 2000.0
+    """S-57 cells: only hazards within this distance of ``corridor_routes`` are kept, m."""
+    corridor_routes: tuple[Route, ...] | None = None
+    """S-57 cells: the routes (``[north, east]`` m polylines) the corridor follows; at
+    load, own ship's and the targets' routes when not given; ``None`` keeps the whole
+    cells."""
 
     @model_validator(mode="after")
     def _origin_pair(self) -> ChartConfig:
@@ -91,12 +107,24 @@ def build_chart(config: ChartConfig, *, source: str, base_dir: Path | None = Non
         section: the section's field path, for errors.
     """
     charts: list[Chart] = []
+    cells = []
     for i, name in enumerate(config.files):
         try:
             path = resolve_chart(name, base_dir)
         except FileNotFoundError as exc:
             raise ConfigError(f"{section}.files.{i}", f"{exc} (in {source})") from None
-        charts.append(read_geojson(path, config.origin))
+        if is_cell(path):
+            cells.append(read_cell(path))
+        else:
+            charts.append(read_geojson(path, config.origin))
+    if cells:
+        if config.origin is None:
+            raise ConfigError(f"{section}.origin_lat_deg", "an S-57 cell is charted in "
+                              "lat/lon: give origin_lat_deg and origin_lon_deg (or the "
+                              f"scenario's [origin]) (in {source})")
+        charts.append(cell_chart(cells, config.origin, config.draught_m,
+                                 config.under_keel_clearance_m,
+                                 corridor=corridor(config)))
     obstacles = []
     for i, item in enumerate(config.obstacles):
         where = f"{section}.obstacles.{i}"
@@ -132,6 +160,15 @@ def build_chart(config: ChartConfig, *, source: str, base_dir: Path | None = Non
         return charts[0].merged([*charts[1:], inline], name=source)
     except ConfigError as exc:
         raise ConfigError(section, f"{exc.problem} (in {source})") from None
+
+
+def corridor(config: ChartConfig) -> BaseGeometry | None:
+    """The area within ``corridor_m`` of the section's ``corridor_routes`` (NED, m), or
+    ``None`` without routes."""
+    if not config.corridor_routes:
+        return None
+    lines = [LineString(r) if len(r) > 1 else Point(r[0]) for r in config.corridor_routes]
+    return unary_union([g.buffer(config.corridor_m) for g in lines])
 
 
 def build_field(config: ChartConfig, chart: Chart) -> ObstacleField:

@@ -2,7 +2,9 @@
 
 At load (:func:`check_chart`): the polygons are read (their errors name the file and
 field), chart files given relative to the scenario are pinned to their resolved path
-(so the run finds them wherever it starts), a waypoint route through a hazard is an
+(so the run finds them wherever it starts), S-57 cells get their origin and corridor
+pinned and the route is checked against their coverage
+(:mod:`vesselmpc.scenario.enc`), a waypoint route through a hazard is an
 error naming the leg, and a goal that free water wide enough for the ship and its
 safety distance does not connect to the start is an error. The grounding measure of
 a finished run is :mod:`vesselmpc.evaluation.grounding`.
@@ -22,9 +24,11 @@ from vesselmpc.charts import (
     check_reachable,
     check_route,
 )
+from vesselmpc.charts.s57 import Cell, is_cell, read_cell
 from vesselmpc.errors import ConfigError
 from vesselmpc.paths import chart_dir, resolve_chart
 from vesselmpc.scenario import vessels
+from vesselmpc.scenario.enc import cell_settings, check_covered, check_start_afloat
 from vesselmpc.scenario.schema import Scenario
 from vesselmpc.scenario.ships import WaypointsReference
 
@@ -64,18 +68,26 @@ def check_chart(scenario: Scenario, source: str) -> Scenario:
                           f"layer: add a [collision] section (enabled) (in {source})")
     base = Path(source).parent if Path(source).is_file() else None
     files = []
+    cells: list[Cell] = []
     for i, name in enumerate(cfg.files):
         try:
             path = resolve_chart(name, base)
         except FileNotFoundError as exc:
             raise ConfigError(f"chart.files.{i}", f"{exc} (in {source})") from None
-        shipped = path.resolve().parent == chart_dir().resolve()
+        shipped = path.resolve().is_relative_to(chart_dir().resolve())
         files.append(name if shipped else str(path.resolve()))
+        if is_cell(path):
+            cells.append(read_cell(path))
     cfg = cfg.model_copy(update={"files": tuple(files)})
+    if cells:
+        cfg = cell_settings(scenario, cfg)
     field = build_field(cfg, build_chart(cfg, source=source, base_dir=base))
     ref = scenario.reference
     start = [scenario.own_ship.initial.north, scenario.own_ship.initial.east]
     clearance = hull_radius(scenario) + cfg.safety_distance_m
+    if cells and cfg.origin is not None:
+        check_covered(scenario, cells, cfg.origin, source)
+        check_start_afloat(field, start, cfg, source)
     try:
         if isinstance(ref, WaypointsReference):
             check_route(field, ref.waypoints, field_path="reference.waypoints")

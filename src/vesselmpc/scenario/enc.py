@@ -1,0 +1,94 @@
+"""A scenario on S-57 cells: the settings pinned at load, and the checks of its route.
+
+- **Origin**: a cell is charted in lat/lon; without ``chart.origin_lat_deg`` /
+  ``origin_lon_deg`` the scenario's ``[origin]`` is taken (and written into the chart
+  section, so a saved run reads the same chart).
+- **Corridor**: without ``chart.corridor_routes``, the routes are own ship's (its start,
+  then ``reference.waypoints``) and each target's (its waypoints, or its straight track
+  over the scenario's duration); with a reference that is not waypoints, none (the
+  whole cells).
+- **Coverage**: own ship's start and waypoints, and the targets' routes, must lie in a
+  cell's coverage (``M_COVR``, ``CATCOV = 1``).
+- **Afloat**: the start must not lie in a hazard at the draught (no navigable water).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import shapely
+from shapely.geometry import Point
+
+from vesselmpc.charts import ChartConfig, ObstacleField
+from vesselmpc.charts.s57 import Cell
+from vesselmpc.errors import ConfigError
+from vesselmpc.geodesy import LocalFrame
+from vesselmpc.scenario.schema import Scenario
+from vesselmpc.scenario.ships import WaypointsReference
+
+
+def cell_settings(scenario: Scenario, cfg: ChartConfig) -> ChartConfig:
+    """``cfg`` with its origin (from ``[origin]``) and corridor routes filled in."""
+    update: dict[str, object] = {}
+    if cfg.origin is None and scenario.origin is not None:
+        update.update(origin_lat_deg=scenario.origin.lat_deg,
+                      origin_lon_deg=scenario.origin.lon_deg)
+    if cfg.corridor_routes is None and isinstance(scenario.reference, WaypointsReference):
+        update["corridor_routes"] = tuple(route for _, route in _routes(scenario))
+    return cfg.model_copy(update=update) if update else cfg
+
+
+def _routes(scenario: Scenario) -> list[tuple[str, list[list[float]]]]:
+    """``(field path, [north, east] m polyline)`` of own ship and each target."""
+    own = scenario.own_ship.initial
+    routes: list[tuple[str, list[list[float]]]] = [("own_ship.initial",
+                                                    [[own.north, own.east]])]
+    ref = scenario.reference
+    if isinstance(ref, WaypointsReference):
+        routes = [("reference.waypoints",
+                   [[own.north, own.east], *[list(map(float, p)) for p in ref.waypoints]])]
+    for i, target in enumerate(scenario.targets):
+        if target.waypoints is not None:
+            routes.append((f"targets.{i}.waypoints",
+                           [list(map(float, p)) for p in target.waypoints]))
+        elif target.north is not None and target.east is not None:
+            course = math.radians(target.course_deg or 0.0)
+            run = target.speed * scenario.scenario.duration
+            routes.append((f"targets.{i}", [[target.north, target.east],
+                                            [target.north + run * math.cos(course),
+                                             target.east + run * math.sin(course)]]))
+    return routes
+
+
+def check_covered(scenario: Scenario, cells: Sequence[Cell], origin: LocalFrame,
+                  source: str) -> None:
+    """:class:`ConfigError` naming the first position of a route outside every cell's
+    coverage (``M_COVR`` with ``CATCOV = 1``)."""
+    coverage = shapely.union_all([c.coverage for c in cells])
+    names = ", ".join(f"{c.path.name}" for c in cells)
+    for where, route in _routes(scenario):
+        for i, (north, east) in enumerate(route):
+            lat, lon = origin.to_geodetic(north, east)
+            if not coverage.covers(Point(lon, lat)):
+                what = ("the start" if i == 0 and where in ("reference.waypoints",
+                                                           "own_ship.initial")
+                        else f"point {i}" if where.startswith("targets.")
+                        else f"waypoint {i}")
+                raise ConfigError(where, f"{what} [{north:.1f}, {east:.1f}] "
+                                  f"({lat:.5f} N, {lon:.5f} E) lies outside the coverage "
+                                  f"of {names} (M_COVR with CATCOV = 1) (in {source})")
+
+
+def check_start_afloat(field: ObstacleField, start: Sequence[float], cfg: ChartConfig,
+                       source: str) -> None:
+    """:class:`ConfigError` when own ship's start lies in a hazard at the draught."""
+    hits = field.meeting(Point(start))
+    if hits:
+        hazard = field.hazards[hits[0]]
+        limit = cfg.draught_m + cfg.under_keel_clearance_m
+        raise ConfigError("own_ship.initial", f"no navigable water at the start "
+                          f"[{start[0]:.1f}, {start[1]:.1f}]: it lies in {hazard.name!r}, a "
+                          f"hazard at chart.draught_m {cfg.draught_m:g} m + "
+                          f"under_keel_clearance_m {cfg.under_keel_clearance_m:g} m = "
+                          f"{limit:g} m (in {source})")
