@@ -75,8 +75,10 @@ def check_covered(scenario: Scenario, cells: Sequence[Cell], origin: LocalFrame,
                                                            "own_ship.initial")
                         else f"point {i}" if where.startswith("targets.")
                         else f"waypoint {i}")
+                ns, ew = "N" if lat >= 0 else "S", "E" if lon >= 0 else "W"
                 raise ConfigError(where, f"{what} [{north:.1f}, {east:.1f}] "
-                                  f"({lat:.5f} N, {lon:.5f} E) lies outside the coverage "
+                                  f"({abs(lat):.5f} {ns}, {abs(lon):.5f} {ew}) lies "
+                                  "outside the coverage "
                                   f"of {names} (M_COVR with CATCOV = 1) (in {source})")
 
 
