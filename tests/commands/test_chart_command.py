@@ -168,3 +168,35 @@ def test_a_draught_with_no_water_at_the_start(tmp_path: Path,
     line = _run_refused(_scenario(tmp_path, draught=40.0), capsys)
     assert line.startswith("error: own_ship.initial: no navigable water at the start")
     assert "chart.draught_m 40 m + under_keel_clearance_m 1 m = 41 m" in line
+
+
+@pytest.mark.usefixtures("no_simulation")
+def test_a_leg_that_leaves_the_coverage(tmp_path: Path,
+                                        capsys: pytest.CaptureFixture[str]) -> None:
+    # both ends covered; the coverage's south edge steps from 38.367 N (west of
+    # 76.4825 W) to 38.4 N (east of it), and the leg cuts that corner
+    path = _scenario(tmp_path)
+    text = path.read_text().replace(
+        "[[38.475, -76.400], [38.500, -76.420], [38.55, -76.440]]",
+        "[[38.475, -76.400], [38.390, -76.500], [38.410, -76.400]]")
+    path.write_text(text)
+    line = _run_refused(path, capsys)
+    assert line.startswith("error: reference.waypoints: route leg 2 (waypoint 2 -> 3) "
+                           "leaves the coverage of US4MD81M.000 (M_COVR with CATCOV = 1)")
+
+
+@pytest.mark.usefixtures("no_simulation")
+def test_a_target_outside_the_coverage(tmp_path: Path,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
+    path = _scenario(tmp_path)
+    path.write_text(path.read_text().replace("[chart]", """[[targets]]
+id = "T1"
+lat_deg = 38.30
+lon_deg = -76.45
+course_deg = 0.0
+speed = 4.0
+
+[chart]"""))
+    line = _run_refused(path, capsys)
+    assert line.startswith("error: targets.0: the start [")
+    assert "(38.30000 N, 76.45000 W) lies outside the coverage" in line

@@ -18,9 +18,10 @@ import math
 from collections.abc import Sequence
 
 import shapely
-from shapely.geometry import Point
+from shapely.geometry import LineString, Point
 
 from vesselmpc.charts import ChartConfig, ObstacleField
+from vesselmpc.charts.enc import to_ned
 from vesselmpc.charts.s57 import Cell
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
@@ -63,23 +64,33 @@ def _routes(scenario: Scenario) -> list[tuple[str, list[list[float]]]]:
 
 def check_covered(scenario: Scenario, cells: Sequence[Cell], origin: LocalFrame,
                   source: str) -> None:
-    """:class:`ConfigError` naming the first position of a route outside every cell's
-    coverage (``M_COVR`` with ``CATCOV = 1``)."""
-    coverage = shapely.union_all([c.coverage for c in cells])
+    """:class:`ConfigError` naming the first position, or leg, of a route outside every
+    cell's coverage (``M_COVR`` with ``CATCOV = 1``): own ship's start and waypoints,
+    the targets' waypoints, a straight-track target's start."""
+    coverage = to_ned(shapely.union_all([c.coverage for c in cells]), origin)
     names = ", ".join(f"{c.path.name}" for c in cells)
+    outside = f"outside the coverage of {names} (M_COVR with CATCOV = 1) (in {source})"
     for where, route in _routes(scenario):
-        for i, (north, east) in enumerate(route):
-            lat, lon = origin.to_geodetic(north, east)
-            if not coverage.covers(Point(lon, lat)):
-                what = ("the start" if i == 0 and where in ("reference.waypoints",
-                                                           "own_ship.initial")
-                        else f"point {i}" if where.startswith("targets.")
-                        else f"waypoint {i}")
+        own = not where.startswith("targets.")
+        points = route if own or where.endswith(".waypoints") else route[:1]
+        for i, (north, east) in enumerate(points):
+            if not coverage.covers(Point(north, east)):
+                lat, lon = origin.to_geodetic(north, east)
                 ns, ew = "N" if lat >= 0 else "S", "E" if lon >= 0 else "W"
+                what = ("the start" if own and i == 0 else f"waypoint {i}" if own
+                        else f"waypoint {i + 1}" if len(points) > 1 else "the start")
                 raise ConfigError(where, f"{what} [{north:.1f}, {east:.1f}] "
                                   f"({abs(lat):.5f} {ns}, {abs(lon):.5f} {ew}) lies "
-                                  "outside the coverage "
-                                  f"of {names} (M_COVR with CATCOV = 1) (in {source})")
+                                  + outside)
+        for i in range(1, len(points)):
+            if coverage.covers(LineString(points[i - 1:i + 1])):
+                continue
+            # own ship's route is [start, waypoint 1, ...]; a target's [waypoint 1, ...]
+            leg = i - 1 if own else i
+            what = (f"route leg {leg} (waypoint {leg} -> {leg + 1})" if leg
+                    else "the way from the start to waypoint 1")
+            raise ConfigError(where, f"{what} leaves the coverage of "
+                              + outside.removeprefix("outside the coverage of "))
 
 
 def check_start_afloat(field: ObstacleField, start: Sequence[float], cfg: ChartConfig,
