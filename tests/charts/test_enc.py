@@ -218,3 +218,15 @@ def test_bounds_hold_with_a_wide_corridor(cell: Cell) -> None:
     assert 0 < len(chart.obstacles) <= MAX_POLYGONS
     areas = np.array([o.polygon.area for o in chart.obstacles])
     assert np.all(areas > 0.0)
+
+
+def test_several_cells_are_united(tmp_path: Path, cell: Cell) -> None:
+    other = read_cell(_copy(tmp_path, ".000", ".001", ".002", ".003"))
+    corridor = LineString(CHANNEL).buffer(3000.0)
+    one = cell_chart([cell], ORIGIN, 6.0, 1.0, corridor=corridor)
+    two = cell_chart([cell, other], ORIGIN, 6.0, 1.0, corridor=corridor)
+    assert two.name == "US4MD81M + US4MD81M"
+    assert len(two.obstacles) == len(one.obstacles)
+    for a, b in zip(one.obstacles, two.obstacles, strict=True):
+        # the same hazards twice: the same outline, up to the simplification
+        assert a.polygon.symmetric_difference(b.polygon).area < 1e-3 * a.polygon.area
