@@ -229,4 +229,4 @@ def test_several_cells_are_united(tmp_path: Path, cell: Cell) -> None:
     assert len(two.obstacles) == len(one.obstacles)
     for a, b in zip(one.obstacles, two.obstacles, strict=True):
         # the same hazards twice: the same outline, up to the simplification
-        assert a.polygon.symmetric_difference(b.polygon).area < 1e-3 * a.polygon.area
+        assert shapely.hausdorff_distance(a.polygon, b.polygon) < 2 * SIMPLIFY_M
