@@ -14,7 +14,7 @@ import pytest
 import shapely
 from shapely.geometry import LineString, Point
 
-from vesselmpc.charts import ChartConfig, build_chart
+from vesselmpc.charts import Chart, ChartConfig, build_chart
 from vesselmpc.charts.enc import (
     MAX_POLYGONS,
     MAX_VERTICES,
@@ -40,6 +40,12 @@ CHANNEL = [[-2775.0, 1745.0], [0.0, 0.0], [5550.0, -1743.0]]
 @pytest.fixture(scope="module")
 def cell() -> Cell:
     return read_cell(BASE)
+
+
+@pytest.fixture(scope="module")
+def whole(cell: Cell) -> Chart:
+    """The whole cell's hazards at draught 6 m, UKC 1 m."""
+    return cell_chart([cell], ORIGIN, 6.0, 1.0)
 
 
 def test_the_shipped_cell_resolves_by_name() -> None:
@@ -88,8 +94,8 @@ def test_ned_placement_is_geodetic2ned_around_the_origin(cell: Cell) -> None:
     assert (moved.x, moved.y) == pytest.approx((n, e), abs=1e-6)
 
 
-def test_the_hazards_cover_what_is_charted(cell: Cell) -> None:
-    chart = cell_chart([cell], ORIGIN, 6.0, 1.0)
+def test_the_hazards_cover_what_is_charted(cell: Cell, whole: Chart) -> None:
+    chart = whole
     assert len(chart.obstacles) <= MAX_POLYGONS
     assert sum(shapely.get_num_coordinates(o.polygon) for o in chart.obstacles) \
         <= MAX_VERTICES
@@ -108,8 +114,8 @@ def test_the_hazards_cover_what_is_charted(cell: Cell) -> None:
     assert hazards.contains(centre.buffer(POINT_RADIUS_M - 1.0))
 
 
-def test_kinds_and_depths_make_them_hazards_at_the_draught(cell: Cell) -> None:
-    chart = cell_chart([cell], ORIGIN, 6.0, 1.0)
+def test_kinds_and_depths_make_them_hazards_at_the_draught(whole: Chart) -> None:
+    chart = whole
     assert len(chart.hazards(6.0, 1.0)) == len(chart.obstacles)
     kinds = {o.kind for o in chart.obstacles}
     assert ObstacleKind.LAND in kinds and ObstacleKind.SHOAL in kinds
