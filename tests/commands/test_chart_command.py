@@ -167,6 +167,7 @@ def test_a_draught_with_no_water_at_the_start(tmp_path: Path,
                                               capsys: pytest.CaptureFixture[str]) -> None:
     line = _run_refused(_scenario(tmp_path, draught=40.0), capsys)
     assert line.startswith("error: own_ship.initial: no navigable water at the start")
+    assert "[-2775.0, 1745.3] (charted there: DEPARE DRVAL1 10.9 m)" in line
     assert "chart.draught_m 40 m + under_keel_clearance_m 1 m = 41 m" in line
 
 

@@ -87,7 +87,7 @@ def check_chart(scenario: Scenario, source: str) -> Scenario:
     clearance = hull_radius(scenario) + cfg.safety_distance_m
     if cells and cfg.origin is not None:
         check_covered(scenario, cells, cfg.origin, source)
-        check_start_afloat(field, start, cfg, source)
+        check_start_afloat(field, start, cfg, cells, cfg.origin, source)
     try:
         if isinstance(ref, WaypointsReference):
             check_route(field, ref.waypoints, field_path="reference.waypoints")

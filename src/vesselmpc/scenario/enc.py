@@ -22,7 +22,7 @@ from shapely.geometry import LineString, Point
 
 from vesselmpc.charts import ChartConfig, ObstacleField
 from vesselmpc.charts.enc import to_ned
-from vesselmpc.charts.s57 import Cell
+from vesselmpc.charts.s57 import DEPTH_AREA_CLASSES, LAND_CLASSES, Cell
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.scenario.schema import Scenario
@@ -94,14 +94,24 @@ def check_covered(scenario: Scenario, cells: Sequence[Cell], origin: LocalFrame,
 
 
 def check_start_afloat(field: ObstacleField, start: Sequence[float], cfg: ChartConfig,
-                       source: str) -> None:
-    """:class:`ConfigError` when own ship's start lies in a hazard at the draught."""
+                       cells: Sequence[Cell], origin: LocalFrame, source: str) -> None:
+    """:class:`ConfigError` when own ship's start lies in a hazard at the draught,
+    naming the depth the cells chart there."""
     hits = field.meeting(Point(start))
-    if hits:
-        hazard = field.hazards[hits[0]]
-        limit = cfg.draught_m + cfg.under_keel_clearance_m
-        raise ConfigError("own_ship.initial", f"no navigable water at the start "
-                          f"[{start[0]:.1f}, {start[1]:.1f}]: it lies in {hazard.name!r}, a "
-                          f"hazard at chart.draught_m {cfg.draught_m:g} m + "
-                          f"under_keel_clearance_m {cfg.under_keel_clearance_m:g} m = "
-                          f"{limit:g} m (in {source})")
+    if not hits:
+        return
+    hazard = field.hazards[hits[0]]
+    limit = cfg.draught_m + cfg.under_keel_clearance_m
+    lat, lon = origin.to_geodetic(float(start[0]), float(start[1]))
+    here = Point(lon, lat)
+    depths = [f"{f.object_class} DRVAL1 {f.depth_m:g} m" if f.depth_m is not None
+              else f"{f.object_class} (depth not given)"
+              for c in cells for f in c.features
+              if f.object_class in DEPTH_AREA_CLASSES + LAND_CLASSES
+              and f.geometry.covers(here)]
+    charted = (f" (charted there: {', '.join(depths)})" if depths else "")
+    raise ConfigError("own_ship.initial", f"no navigable water at the start "
+                      f"[{start[0]:.1f}, {start[1]:.1f}]{charted}: it lies in "
+                      f"{hazard.name!r}, a hazard at chart.draught_m {cfg.draught_m:g} m + "
+                      f"under_keel_clearance_m {cfg.under_keel_clearance_m:g} m = "
+                      f"{limit:g} m (in {source})")
