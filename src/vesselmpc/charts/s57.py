@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 import shapely
+import shapely.errors
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
@@ -168,6 +169,8 @@ def read_cell(path: str | Path) -> Cell:
     if match is None or int(match.group(1)) != 0:
         raise ConfigError(str(base), f"give the base cell {base.name[:-4]}.000: its update "
                           "files beside it are applied to it")
+    if not base.is_file():
+        raise ConfigError(str(base), "no such cell file")
     updates = update_files(base)
     stamp = tuple((str(p), p.stat().st_size, p.stat().st_mtime_ns) for p in (base, *updates))
     return _read(str(base.resolve()), stamp)
@@ -188,7 +191,7 @@ def _read(path: str, stamp: tuple[tuple[str, int, int], ...]) -> Cell:
         coverage = _table(path, "M_COVR", ["CATCOV"])
         features = [f for cls in HAZARD_CLASSES if cls in names
                     for f in _features(path, cls)]
-    except (DataSourceError, DataLayerError) as exc:
+    except (DataSourceError, DataLayerError, shapely.errors.GEOSException) as exc:
         raise ConfigError(path, f"GDAL cannot read the S-57 cell: {exc}") from None
     if not dsid[0].size:
         raise ConfigError(path, "corrupt S-57 cell: no data set identification (DSID)")
@@ -219,10 +222,14 @@ def layer_counts(cell: Cell) -> tuple[tuple[str, int], ...]:
     """Every layer of ``cell`` with its feature count, as GDAL counts them (each layer
     is read apart: about 40 ms a layer for a 3.6 MB cell)."""
     import pyogrio
+    from pyogrio.errors import DataLayerError, DataSourceError
 
     path = str(cell.path)
-    return tuple((name, int(pyogrio.read_info(path, layer=name, force_feature_count=True)
-                            ["features"])) for name in cell.layers)
+    try:
+        return tuple((name, int(pyogrio.read_info(path, layer=name, force_feature_count=True)
+                                ["features"])) for name in cell.layers)
+    except (DataSourceError, DataLayerError) as exc:
+        raise ConfigError(path, f"GDAL cannot read the S-57 cell: {exc}") from None
 
 
 def _table(path: str, layer: str, columns: list[str], *, geometry: bool = True
