@@ -153,10 +153,8 @@ def _as_areas(geoms: np.ndarray) -> list[BaseGeometry]:
         elif dim == 1:
             out.append(shapely.buffer(geom, LINE_HALF_WIDTH_M, quad_segs=_QUAD_SEGMENTS))
         else:
-            area = shapely.make_valid(geom)
-            # a collection from make_valid may hold slivers of lines: keep the areas
-            out.append(shapely.union_all([g for g in _polygons(area)]) if
-                       shapely.get_type_id(area) == 7 else area)
+            # make_valid may return a collection holding slivers of lines: keep the areas
+            out.append(shapely.union_all(_polygons(shapely.make_valid(geom))))
     return out
 
 
