@@ -1,5 +1,5 @@
 """``python -m vesselmpc`` runs the command-line interface."""
 
-from vesselmpc.cli import main
+from vesselmpc.cli import entry
 
-raise SystemExit(main())
+raise SystemExit(entry())

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -41,5 +42,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 143 if isinstance(exc, Terminated) else 130
 
 
+def entry() -> int:
+    """The ``vesselmpc`` console script: :func:`main`, then Ctrl-C ignored while the
+    interpreter shuts down.
+
+    By then the command's work is done and written. Python's finalization puts back
+    the default action of SIGINT, so a Ctrl-C in that window killed the finished
+    process (exit -2, no message) instead of letting it exit with its code.
+    """
+    code = main()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    return code
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(entry())
