@@ -200,11 +200,13 @@ def test_killing_a_worker_gives_the_table_of_an_uninterrupted_run(
     proc = _campaign_process(tmp_path, out)
     try:
         parent = psutil.Process(proc.pid)
-        # kill a worker once the first run is stored: the others are mid-run then
+        # kill the workers once the first run is stored: 4+ runs are pending, so at least
+        # one worker is mid-run (the one whose run was just stored may still wait for its
+        # next on a loaded machine; killing only the first in the list then hit an idle
+        # worker, and no run had to be run again)
         _wait_for(lambda: list((out / "runs").glob("*.parquet")), 240, "the first run")
-        time.sleep(0.3)  # both workers hold one of the 4+ pending runs
-        victim = _wait_for(lambda: _workers_of(parent), 30, "a worker")[0]
-        victim.kill()
+        for victim in _wait_for(lambda: _workers_of(parent), 30, "a worker"):
+            victim.kill()
         stdout, stderr = proc.communicate(timeout=300)
     finally:
         if proc.poll() is None:
