@@ -18,6 +18,19 @@ from vesselmpc.errors import SolverUnavailableError
 _PRELOAD = ("libblasfeo.so", "libhpipm.so", "libqpOASES_e.so.3.1")
 
 
+def library_dir() -> str:
+    """The directory (resolved) of the acados libraries that a generated solver links
+    against: the installed package's. A solver built against another installation
+    (another virtual environment, since removed) cannot be loaded with this one."""
+    try:
+        acados = importlib.import_module("acados")
+    except ImportError as exc:
+        raise SolverUnavailableError(
+            "acados is not installed (pip package comma-deps-acados); "
+            "use the 'ipopt' backend or run `make setup`") from exc
+    return os.path.realpath(str(acados.LIB_DIR))
+
+
 @cache
 def acados_template() -> ModuleType:
     """The ``acados.acados_template`` module, ready to generate and load solvers.

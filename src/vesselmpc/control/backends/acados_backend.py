@@ -23,7 +23,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from vesselmpc.control.acados_env import acados_template
+from vesselmpc.control.acados_env import acados_template, library_dir
 from vesselmpc.control.backends import acados_codegen
 from vesselmpc.control.backends.base import BackendBase
 from vesselmpc.control.backends.cache import build_lock, cache_root
@@ -35,6 +35,20 @@ from vesselmpc.errors import ConfigError, DimensionError, SolverError, SolverUna
 
 # Bump when the generated code or the way the OCP is handed to acados changes.
 GENERATOR_VERSION = "3"
+
+
+
+def solver_name(problem_digest: str, options: dict[str, Any], fingerprint: str,
+                libraries: str) -> str:
+    """The generated solver's model name and cache folder name: a hash of the problem
+    (its digest and expression fingerprint), the options, the generator version and
+    the acados library directory it links against (``libraries``), so that a solver
+    built in another, since removed, installation is never reused."""
+    key = hashlib.sha256(json.dumps(
+        [GENERATOR_VERSION, problem_digest, options, fingerprint, libraries],
+        sort_keys=True).encode()).hexdigest()[:16]
+    return f"vm_{key}"
+
 
 _STATUS = {
     0: "success",
@@ -121,11 +135,8 @@ class AcadosBackend(BackendBase):
         self._nx, self._nu = self.nx, self.n_inputs
         self._np = self.n_params
         self._ns, self._ns_e = self.n_path, self.n_terminal
-        key = hashlib.sha256(json.dumps(
-            [GENERATOR_VERSION, description.digest(), self.options,
-             self._symbolic.fingerprint()], sort_keys=True,
-        ).encode()).hexdigest()[:16]
-        self.model_name = f"vm_{key}"
+        self.model_name = solver_name(description.digest(), self.options,
+                                      self._symbolic.fingerprint(), library_dir())
         root = Path(cache_dir) if cache_dir is not None else cache_root() / "acados"
         self.directory = root / self.model_name
         self._solver = self._load_or_build()
