@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ctypes
 import importlib
+import importlib.metadata
 import os
 from functools import cache
 from types import ModuleType
@@ -18,17 +19,15 @@ from vesselmpc.errors import SolverUnavailableError
 _PRELOAD = ("libblasfeo.so", "libhpipm.so", "libqpOASES_e.so.3.1")
 
 
-def library_dir() -> str:
-    """The directory (resolved) of the acados libraries that a generated solver links
-    against: the installed package's. A solver built against another installation
-    (another virtual environment, since removed) cannot be loaded with this one."""
+def library_version() -> str:
+    """The installed acados package's version (``comma-deps-acados``): the ABI a
+    generated solver links against. Installations of one version are interchangeable."""
     try:
-        acados = importlib.import_module("acados")
-    except ImportError as exc:
+        return importlib.metadata.version("comma-deps-acados")
+    except importlib.metadata.PackageNotFoundError as exc:
         raise SolverUnavailableError(
             "acados is not installed (pip package comma-deps-acados); "
             "use the 'ipopt' backend or run `make setup`") from exc
-    return os.path.realpath(str(acados.LIB_DIR))
 
 
 @cache

@@ -23,7 +23,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from vesselmpc.control.acados_env import acados_template, library_dir
+from vesselmpc.control.acados_env import acados_template, library_version
 from vesselmpc.control.backends import acados_codegen
 from vesselmpc.control.backends.base import BackendBase
 from vesselmpc.control.backends.cache import build_lock, cache_root
@@ -39,13 +39,12 @@ GENERATOR_VERSION = "3"
 
 
 def solver_name(problem_digest: str, options: dict[str, Any], fingerprint: str,
-                libraries: str) -> str:
+                acados_version: str) -> str:
     """The generated solver's model name and cache folder name: a hash of the problem
     (its digest and expression fingerprint), the options, the generator version and
-    the acados library directory it links against (``libraries``), so that a solver
-    built in another, since removed, installation is never reused."""
+    the version of the acados libraries it links against."""
     key = hashlib.sha256(json.dumps(
-        [GENERATOR_VERSION, problem_digest, options, fingerprint, libraries],
+        [GENERATOR_VERSION, problem_digest, options, fingerprint, acados_version],
         sort_keys=True).encode()).hexdigest()[:16]
     return f"vm_{key}"
 
@@ -136,7 +135,7 @@ class AcadosBackend(BackendBase):
         self._np = self.n_params
         self._ns, self._ns_e = self.n_path, self.n_terminal
         self.model_name = solver_name(description.digest(), self.options,
-                                      self._symbolic.fingerprint(), library_dir())
+                                      self._symbolic.fingerprint(), library_version())
         root = Path(cache_dir) if cache_dir is not None else cache_root() / "acados"
         self.directory = root / self.model_name
         self._solver = self._load_or_build()
@@ -255,7 +254,9 @@ class AcadosBackend(BackendBase):
         library = code_dir / f"libacados_ocp_solver_{self.model_name}.so"
         with build_lock(self.directory):
             built = library.is_file() and json_file.is_file()
-            if not built:
+            if built:
+                _use_installed_libraries(json_file, ocp.acados_lib_path)
+            else:
                 code_dir.mkdir(parents=True, exist_ok=True)
                 (code_dir / "vesselmpc_update.h").write_text(acados_codegen.header(self.model_name))
                 (code_dir / "vesselmpc_update.c").write_text(acados_codegen.source(
@@ -373,6 +374,21 @@ class AcadosBackend(BackendBase):
         result.qp_failures = int(status == QP_FAILURE)
         self._dirty = status in (1, QP_FAILURE) or not result.finite
         return result
+
+
+def _use_installed_libraries(json_file: Path, lib_path: str) -> None:
+    """Point a cached solver's description at this installation's acados libraries.
+
+    acados loads ``libacados`` from the path recorded when the solver was generated;
+    the entry may come from another installation of the same version (another virtual
+    environment, perhaps since removed). Call under the entry's build lock."""
+    description = json.loads(json_file.read_text())
+    if description.get("acados_lib_path") == lib_path:
+        return
+    description["acados_lib_path"] = lib_path
+    fresh = json_file.with_name(json_file.name + f".{os.getpid()}")
+    fresh.write_text(json.dumps(description, indent=4))
+    os.replace(fresh, json_file)
 
 
 @contextlib.contextmanager
