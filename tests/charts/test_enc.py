@@ -76,8 +76,7 @@ def test_hazards_at_a_draught_follow_drval1_and_valsou(cell: Cell) -> None:
     chosen = select_hazards(cell, 6.0, 1.0)
     assert chosen.limit_m == 7.0
     for f in chosen.features:
-        assert f.depth_m is None or f.depth_m < 7.0 or f.object_class in ("LNDARE",
-                                                                          "SLCONS")
+        assert f.depth_m is None or f.depth_m < 7.0
     left = [f for f in cell.features if f not in chosen.features]
     assert left and all(f.depth_m is not None and f.depth_m >= 7.0 for f in left)
     assert {f.object_class for f in left} <= {"DEPARE", "DRGARE", "OBSTRN", "WRECKS",
@@ -85,6 +84,32 @@ def test_hazards_at_a_draught_follow_drval1_and_valsou(cell: Cell) -> None:
     assert chosen.counts["LNDARE"] == 183 and chosen.counts["SLCONS"] == 666
     # a deeper ship sees more of the bay
     assert len(select_hazards(cell, 12.0, 1.0).features) > len(chosen.features)
+
+
+def test_structures_fixed_in_the_water_are_hazards_at_any_draught(cell: Cell,
+                                                                   whole: Chart) -> None:
+    # piles, platforms, mooring facilities, pylons, fishing facilities and beacons: at
+    # draught 0.1 m (nothing charted deeper matters) every one is still a hazard
+    fixed = ("PILPNT", "OFSPLF", "MORFAC", "PYLONS", "FSHFAC", "BCNLAT", "BCNSPP")
+    counts = dict(layer_counts(cell))
+    shallow = select_hazards(cell, 0.1, 0.0).counts
+    for name in fixed:
+        assert shallow[name] == counts[name] > 0
+    # those charted in water 7 m deep or more lie inside the hazards, each a disc of
+    # POINT_RADIUS_M (the bridge pylons, the dolphins, the beacons in the channel)
+    deep = shapely.union_all([f.geometry for f in cell.features
+                              if f.object_class == "DEPARE" and f.depth_m is not None
+                              and f.depth_m >= 7.0 and f.geometry.geom_type == "Polygon"])
+    hazards = shapely.union_all([o.polygon for o in whole.obstacles])
+    in_deep = [f for f in cell.features if f.object_class in fixed
+               and deep.intersects(f.geometry)]
+    assert len(in_deep) >= 5
+    for f in in_deep:
+        assert hazards.contains(to_ned(f.geometry, ORIGIN).buffer(POINT_RADIUS_M - 1.0))
+    piers = [o for o in whole.obstacles if o.kind is ObstacleKind.PIER]
+    assert any("BCNSPP" in o.name or "MORFAC" in o.name for o in piers)
+    # floating aids (buoys) are not hazards: they mark the channel
+    assert not any(f.object_class.startswith("BOY") for f in cell.features)
 
 
 def test_ned_placement_is_geodetic2ned_around_the_origin(cell: Cell) -> None:

@@ -12,6 +12,13 @@ of the wall clock and of the thread's CPU time (a loaded machine's waits are in 
 first, not the second), plus the run's grounding, hull-to-land clearance, domain
 violations and failed steps. Ratios: every case over the open-sea baseline.
 ``--reach`` repeats the chart cases with other ``chart.reach_m`` values.
+
+Then the real NOAA cell US4MD81M (:data:`CELL_SCENARIO`, the shipped crossing against
+the 7 m contour, over the same duration) beside the same scenario in open sea (its
+``[chart]`` removed), with the cell's load time: reading the cell through GDAL (its
+updates applied; the reader's cache cleared before each of :data:`LOADS` reads) and
+building the hazards in the scenario's corridor, median / p99 / max. ``--cell-only``
+runs only those.
 """
 
 from __future__ import annotations
@@ -24,17 +31,23 @@ from typing import Any
 
 import numpy as np
 
+from vesselmpc.charts import build_chart, s57
 from vesselmpc.control.controller import NMPCController
 from vesselmpc.evaluation.summary import run_summary
 from vesselmpc.json_output import dumps
+from vesselmpc.paths import resolve_chart, resolve_scenario
 from vesselmpc.planning.planner import ScenarioPlanner
-from vesselmpc.scenario.loader import validate_scenario
+from vesselmpc.scenario.loader import load_raw, validate_scenario
 from vesselmpc.sim.runner import run_scenario
 from vesselmpc.solver_output import capture_solver_output
 
 POLYGON_COUNTS = (0, 10, 30, 100)
 AREA = 4000.0  # m, the square the islands are drawn in (centred on the route)
 KEEP_OUT = 150.0  # m, no island centre plus radius closer to the route (east = 0)
+CELL_SCENARIO = "enc_chesapeake_crossing"
+"""The shipped scenario on the real cell that the suite times."""
+LOADS = 5
+"""Reads of the cell (and builds of its hazards) timed."""
 
 
 def random_islands(count: int, seed: int = 15, area: float = AREA,
@@ -106,8 +119,8 @@ def _timed(cls: type, name: str) -> Iterator[tuple[list[float], list[float]]]:
         setattr(cls, name, original)
 
 
-def _stats(seconds: list[float]) -> dict[str, float]:
-    ms = np.asarray(seconds[1:], dtype=float) * 1e3  # the first step: cold start
+def _stats(seconds: list[float], skip: int = 1) -> dict[str, float]:
+    ms = np.asarray(seconds[skip:], dtype=float) * 1e3  # skip the cold start
     if ms.size == 0:
         return {"median": float("nan"), "p99": float("nan"), "max": float("nan")}
     return {"median": float(np.median(ms)), "p99": float(np.percentile(ms, 99)),
@@ -130,32 +143,71 @@ def _case(raw: dict[str, Any]) -> dict[str, Any]:
             "boxed_in_steps": s.get("boxed_in_steps")}
 
 
+def cell_load_times(name: str = CELL_SCENARIO, loads: int = LOADS) -> dict[str, Any]:
+    """Reading the scenario's cell through GDAL, uncached, and building its hazards in
+    the scenario's corridor, ``loads`` times each: median / p99 / max (ms)."""
+    scenario = validate_scenario(load_raw(resolve_scenario(name)), source=name)
+    cfg = scenario.chart
+    if cfg is None:
+        raise ValueError(f"{name} has no [chart] section")
+    path = next(p for p in (resolve_chart(f) for f in cfg.files) if s57.is_cell(p))
+    read: list[float] = []
+    hazards: list[float] = []
+    for _ in range(loads):
+        s57.clear_cache()
+        t0 = time.perf_counter()
+        s57.read_cell(path)
+        t1 = time.perf_counter()
+        chart = build_chart(cfg, source=name)
+        hazards.append(time.perf_counter() - t1)
+        read.append(t1 - t0)
+    return {"cell": path.name, "read_ms": _stats(read, skip=0),
+            "hazards_ms": _stats(hazards, skip=0), "loads": loads,
+            "polygons": len(chart.obstacles)}
+
+
+def _cell_cases(duration: float) -> dict[str, Any]:
+    raw = load_raw(resolve_scenario(CELL_SCENARIO))
+    raw["scenario"]["duration"] = duration
+    open_sea = {k: v for k, v in raw.items() if k != "chart"}
+    return {f"{CELL_SCENARIO}, open sea": _case(open_sea),
+            f"{CELL_SCENARIO}, US4MD81M": _case(raw)}
+
+
 def run_chart_benchmark(counts: tuple[int, ...] = POLYGON_COUNTS,
                         duration: float = 600.0,
-                        reaches: tuple[float, ...] = (500.0,)) -> dict[str, Any]:
-    """Open sea, then every polygon count at every reach (m); ratios over the open-sea
-    baseline."""
-    runs: dict[str, Any] = {"open sea": _case(chart_bench_scenario(None, duration))}
-    for reach in reaches:
-        for n in counts:
-            name = f"{n} polygons" + ("" if reaches == (500.0,) else f", {reach:g} m")
-            runs[name] = _case(chart_bench_scenario(n, duration, reach))
-    base = runs["open sea"]
-    for fig in runs.values():
+                        reaches: tuple[float, ...] = (500.0,),
+                        synthetic: bool = True) -> dict[str, Any]:
+    """Open sea, then every polygon count at every reach (m) (``synthetic``), then the
+    real cell beside the same scenario in open sea; ratios over the open-sea baseline
+    of each (the synthetic one, the real scenario's)."""
+    runs: dict[str, Any] = {}
+    if synthetic:
+        runs["open sea"] = _case(chart_bench_scenario(None, duration))
+        for reach in reaches:
+            for n in counts:
+                name = f"{n} polygons" + ("" if reaches == (500.0,) else f", {reach:g} m")
+                runs[name] = _case(chart_bench_scenario(n, duration, reach))
+    cell = _cell_cases(duration)
+    for name, base_name in [(n, "open sea") for n in runs] + [
+            (n, f"{CELL_SCENARIO}, open sea") for n in cell]:
+        fig = {**runs, **cell}[name]
+        base = {**runs, **cell}[base_name]
         for key in ("controller_step_ms", "controller_step_cpu_ms"):
             for stat in ("median", "p99"):
                 fig.setdefault("ratio", {})[f"{key}_{stat}"] = (
                     fig[key][stat] / base[key][stat])
-    return {"runs": runs, "setup": {"N": 30, "Ts_s": 5.0, "slots": 4,
-                                    "reach_m": list(reaches), "area_m": AREA,
-                                    "duration_s": duration}}
+    runs.update(cell)
+    return {"runs": runs, "load": cell_load_times(),
+            "setup": {"N": 30, "Ts_s": 5.0, "slots": 4, "reach_m": list(reaches),
+                      "area_m": AREA, "duration_s": duration, "cell_scenario": CELL_SCENARIO}}
 
 
 def format_result(result: dict[str, Any]) -> str:
     reach = ", ".join(f"{r:g}" for r in result["setup"]["reach_m"])
     lines = [f"chart benchmark (acados, N = 30, Ts = 5 s, K = 4 slots, reach {reach} m); ms "
              "per step, wall | thread CPU; x open: p99 over the open-sea p99",
-             f"{'case':22s} {'median':>8s} {'p99':>8s} {'max':>8s} | {'cpu med':>8s} "
+             f"{'case':42s} {'median':>8s} {'p99':>8s} {'max':>8s} | {'cpu med':>8s} "
              f"{'cpu p99':>8s} {'cpu max':>8s} | {'x open':>6s} {'cpu x':>6s} | "
              f"{'plan cpu med':>12s} {'p99':>7s} | {'grounding':>9s} {'clear m':>8s} "
              f"{'viol':>4s} {'fail':>4s}"]
@@ -164,12 +216,19 @@ def format_result(result: dict[str, Any]) -> str:
         r = f["ratio"]
         clear = f["min_obstacle_clearance_m"]
         lines.append(
-            f"{name:22s} {w['median']:8.2f} {w['p99']:8.2f} {w['max']:8.2f} | "
+            f"{name:42s} {w['median']:8.2f} {w['p99']:8.2f} {w['max']:8.2f} | "
             f"{c['median']:8.2f} {c['p99']:8.2f} {c['max']:8.2f} | "
             f"{r['controller_step_ms_p99']:6.2f} {r['controller_step_cpu_ms_p99']:6.2f} | "
             f"{p['median']:12.2f} {p['p99']:7.2f} | {f['grounding']!s:>9s} "
             f"{'-' if clear is None else f'{clear:.0f}':>8s} {f['domain_violations']!s:>4s} "
             f"{f['solver_failures']!s:>4s}")
+    load = result["load"]
+    lines.append(f"{load['cell']} load, ms over {load['loads']} loads (median / p99 / max): "
+                 + "; ".join(f"{label} {load[key]['median']:.0f} / {load[key]['p99']:.0f} / "
+                             f"{load[key]['max']:.0f}"
+                             for label, key in (("read through GDAL", "read_ms"),
+                                                ("hazards in the corridor", "hazards_ms")))
+                 + f" ({load['polygons']} polygons)")
     return "\n".join(lines)
 
 
@@ -179,6 +238,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              f"{', '.join(map(str, POLYGON_COUNTS))})")
     parser.add_argument("--reach", type=float, action="append",
                         help="charts suite: the chart's reach_m, m (repeatable; default 500)")
+    parser.add_argument("--cell-only", action="store_true",
+                        help="charts suite: only the real cell US4MD81M beside open sea")
 
 
 def main_from_args(args: argparse.Namespace) -> int:
@@ -186,7 +247,8 @@ def main_from_args(args: argparse.Namespace) -> int:
     duration = args.duration if getattr(args, "duration", None) else 600.0
     reaches = tuple(args.reach) if getattr(args, "reach", None) else (500.0,)
     with capture_solver_output() as solver:  # acados' messages: not on stdout
-        result = run_chart_benchmark(counts, duration, reaches)
+        result = run_chart_benchmark(counts, duration, reaches,
+                                     synthetic=not getattr(args, "cell_only", False))
     result["solver_messages"] = solver.messages
     solver.relay()
     print(dumps(result) if args.json else format_result(result))

@@ -3,7 +3,9 @@
 At a depth limit ``draught + under-keel clearance`` (m) a feature of a cell is a hazard
 when it is (docs/charts.md, "S-57 cells"):
 
-- land, ``LNDARE``, and a shoreline construction, ``SLCONS`` (always);
+- land, ``LNDARE``, a shoreline construction, ``SLCONS``, and a structure fixed in the
+  water (piles, platforms, mooring facilities, pontoons, hulks, pylons, fishing
+  facilities, beacons: :data:`~vesselmpc.charts.s57.FIXED_CLASSES`) (always);
 - a depth or dredged area, ``DEPARE`` / ``DRGARE``, whose ``DRVAL1`` is shallower than
   the limit, or not given;
 - an obstruction, wreck or underwater rock, ``OBSTRN`` / ``WRECKS`` / ``UWTROC``, whose
@@ -32,6 +34,7 @@ from vesselmpc.charts.chart import Chart
 from vesselmpc.charts.obstacle import Obstacle, ObstacleKind
 from vesselmpc.charts.s57 import (
     DEPTH_AREA_CLASSES,
+    FIXED_CLASSES,
     LAND_CLASSES,
     SOUNDING_CLASSES,
     STRUCTURE_CLASSES,
@@ -85,7 +88,7 @@ def select_hazards(cell: Cell, draught_m: float, under_keel_clearance_m: float
 
 
 def _is_hazard(feature: CellFeature, limit_m: float) -> bool:
-    if feature.object_class in LAND_CLASSES + STRUCTURE_CLASSES:
+    if feature.object_class in LAND_CLASSES + STRUCTURE_CLASSES + FIXED_CLASSES:
         return True
     if feature.object_class in DEPTH_AREA_CLASSES + SOUNDING_CLASSES:
         return feature.depth_m is None or feature.depth_m < limit_m
@@ -154,18 +157,19 @@ def _as_areas(geoms: np.ndarray) -> list[BaseGeometry]:
             out.append(shapely.buffer(geom, LINE_HALF_WIDTH_M, quad_segs=_QUAD_SEGMENTS))
         else:
             # make_valid may return a collection holding slivers of lines: keep the areas
-            out.append(shapely.union_all(_polygons(shapely.make_valid(geom))))
+            out.append(shapely.union_all(polygon_parts(shapely.make_valid(geom))))
     return out
 
 
-def _polygons(geometry: BaseGeometry) -> list[Polygon]:
+def polygon_parts(geometry: BaseGeometry) -> list[Polygon]:
+    """The non-empty polygons of ``geometry`` (a polygon, or any collection)."""
     if isinstance(geometry, Polygon):
         return [geometry] if not geometry.is_empty else []
-    return [p for g in getattr(geometry, "geoms", []) for p in _polygons(g)]
+    return [p for g in getattr(geometry, "geoms", []) for p in polygon_parts(g)]
 
 
 def _polygonal(geometry: BaseGeometry) -> Polygon | MultiPolygon | None:
-    parts = _polygons(geometry)
+    parts = polygon_parts(geometry)
     if not parts:
         return None
     return parts[0] if len(parts) == 1 else MultiPolygon(parts)
@@ -180,7 +184,7 @@ def _bounded(sources: np.ndarray, label: str) -> list[Polygon]:
     while True:
         simple = shapely.simplify(shapely.buffer(united, tolerance, quad_segs=_QUAD_SEGMENTS),
                                   tolerance, preserve_topology=True)
-        polygons = [shapely.orient_polygons(p) for p in _polygons(shapely.make_valid(simple))]
+        polygons = [shapely.orient_polygons(p) for p in polygon_parts(shapely.make_valid(simple))]
         vertices = sum(shapely.get_num_coordinates(p) for p in polygons)
         if len(polygons) <= MAX_POLYGONS and vertices <= MAX_VERTICES:
             return polygons
@@ -195,8 +199,8 @@ def _bounded(sources: np.ndarray, label: str) -> list[Polygon]:
 def _named(polygons: list[Polygon], sources: np.ndarray, classes: list[str],
            depths: np.ndarray, label: str) -> tuple[Obstacle, ...]:
     """One obstacle per polygon: land if it holds land, a pier if it holds a shoreline
-    construction, else a shoal as deep as the shallowest depth it holds (0 for an
-    unknown or drying depth)."""
+    construction or a fixed structure, else a shoal as deep as the shallowest depth it
+    holds (0 for an unknown or drying depth)."""
     tree = shapely.STRtree(sources) if len(sources) else None
     out = []
     for index, polygon in enumerate(polygons, start=1):
@@ -205,7 +209,7 @@ def _named(polygons: list[Polygon], sources: np.ndarray, classes: list[str],
         names = sorted({classes[i] for i in held})
         if any(classes[i] in LAND_CLASSES for i in held):
             kind, depth = ObstacleKind.LAND, None
-        elif any(classes[i] in STRUCTURE_CLASSES for i in held):
+        elif any(classes[i] in STRUCTURE_CLASSES + FIXED_CLASSES for i in held):
             kind, depth = ObstacleKind.PIER, None
         else:
             values = depths[held] if held else np.array([np.nan])

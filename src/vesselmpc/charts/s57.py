@@ -31,9 +31,15 @@ from vesselmpc.errors import ConfigError
 
 LAND_CLASSES = ("LNDARE",)
 STRUCTURE_CLASSES = ("SLCONS",)
+FIXED_CLASSES = ("PILPNT", "OFSPLF", "MORFAC", "PONTON", "HULKES", "PYLONS", "FSHFAC",
+                 "BCNLAT", "BCNCAR", "BCNISD", "BCNSAW", "BCNSPP")
+"""Structures fixed in the water, hazards at any draught: piles, offshore platforms,
+mooring facilities (dolphins, posts, mooring buoys), pontoons, hulks, bridge pylons,
+fishing facilities (stakes, traps) and beacons (docs/charts.md, "S-57 cells")."""
 DEPTH_AREA_CLASSES = ("DEPARE", "DRGARE")  # depth: DRVAL1
 SOUNDING_CLASSES = ("OBSTRN", "WRECKS", "UWTROC")  # depth: VALSOU
-HAZARD_CLASSES = LAND_CLASSES + STRUCTURE_CLASSES + DEPTH_AREA_CLASSES + SOUNDING_CLASSES
+HAZARD_CLASSES = (LAND_CLASSES + STRUCTURE_CLASSES + FIXED_CLASSES + DEPTH_AREA_CLASSES
+                  + SOUNDING_CLASSES)
 METRES = 1
 """``DSPM_DUNI`` of depths in metres (S-57 Appendix A, attribute DUNI)."""
 COVERAGE_AVAILABLE = 1
@@ -50,7 +56,8 @@ class CellFeature:
         geometry: point, line or area in WGS-84 (x lon, y lat, deg).
         depth_m: ``DRVAL1`` of a depth or dredged area, ``VALSOU`` of an obstruction,
             wreck or rock (m, positive down, negative when drying); ``None`` when the
-            attribute is not given, and for land and shoreline constructions.
+            attribute is not given, and for land, shoreline constructions and the
+            structures of :data:`FIXED_CLASSES`.
     """
 
     object_class: str
@@ -218,6 +225,11 @@ def _read(path: str, stamp: tuple[tuple[str, int, int], ...]) -> Cell:
                 tuple(names), cover, tuple(features), tuple(Path(p) for p, _, _ in stamp[1:]))
 
 
+def clear_cache() -> None:
+    """Forget the cells read so far (the next :func:`read_cell` reads through GDAL)."""
+    _read.cache_clear()
+
+
 def layer_counts(cell: Cell) -> tuple[tuple[str, int], ...]:
     """Every layer of ``cell`` with its feature count, as GDAL counts them (each layer
     is read apart: about 40 ms a layer for a 3.6 MB cell)."""
@@ -272,7 +284,7 @@ def _features(path: str, object_class: str) -> list[CellFeature]:
     for geometry, depth in zip(geoms, table[attribute], strict=True):
         if geometry is None or geometry.is_empty:
             continue
-        value = (None if object_class in LAND_CLASSES + STRUCTURE_CLASSES or depth is None
-                 else float(depth))
+        value = (None if object_class not in DEPTH_AREA_CLASSES + SOUNDING_CLASSES
+                 or depth is None else float(depth))
         out.append(CellFeature(object_class, geometry, value))
     return out

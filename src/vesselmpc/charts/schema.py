@@ -27,7 +27,7 @@ from vesselmpc.charts.enc import cell_chart
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.charts.geojson import read_geojson
 from vesselmpc.charts.obstacle import Obstacle, ObstacleKind, make_polygon
-from vesselmpc.charts.s57 import is_cell, read_cell
+from vesselmpc.charts.s57 import Cell, is_cell, read_cell
 from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.paths import resolve_chart
@@ -108,11 +108,7 @@ def build_chart(config: ChartConfig, *, source: str, base_dir: Path | None = Non
     """
     charts: list[Chart] = []
     cells = []
-    for i, name in enumerate(config.files):
-        try:
-            path = resolve_chart(name, base_dir)
-        except FileNotFoundError as exc:
-            raise ConfigError(f"{section}.files.{i}", f"{exc} (in {source})") from None
+    for path in _chart_paths(config, source, base_dir, section):
         if is_cell(path):
             cells.append(read_cell(path))
         else:
@@ -160,6 +156,24 @@ def build_chart(config: ChartConfig, *, source: str, base_dir: Path | None = Non
         return charts[0].merged([*charts[1:], inline], name=source)
     except ConfigError as exc:
         raise ConfigError(section, f"{exc.problem} (in {source})") from None
+
+
+def _chart_paths(config: ChartConfig, source: str, base_dir: Path | None,
+                 section: str) -> list[Path]:
+    paths = []
+    for i, name in enumerate(config.files):
+        try:
+            paths.append(resolve_chart(name, base_dir))
+        except FileNotFoundError as exc:
+            raise ConfigError(f"{section}.files.{i}", f"{exc} (in {source})") from None
+    return paths
+
+
+def chart_cells(config: ChartConfig, *, source: str, base_dir: Path | None = None,
+                section: str = "chart") -> list[Cell]:
+    """The S-57 cells among the section's files, read (updates applied)."""
+    return [read_cell(p) for p in _chart_paths(config, source, base_dir, section)
+            if is_cell(p)]
 
 
 def corridor(config: ChartConfig) -> BaseGeometry | None:

@@ -34,8 +34,8 @@ from vesselmpc.errors import ConfigError, MissingToolError
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.viz import geometry as geo
 from vesselmpc.viz import style
-from vesselmpc.viz.chart import draw_record_chart
 from vesselmpc.viz.labels import run_title
+from vesselmpc.viz.record_chart import draw_record_chart
 
 Frame = NDArray[np.uint8]
 Update = Callable[[int], None]

@@ -19,7 +19,6 @@ from shapely.geometry import Polygon
 from vesselmpc.charts.chart import Chart
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.charts.obstacle import ObstacleKind
-from vesselmpc.charts.schema import ChartConfig, build_chart, build_field
 from vesselmpc.viz import style
 
 FILL = {ObstacleKind.LAND: "#d8c9a3", ObstacleKind.ISLAND: "#d8c9a3",
@@ -27,7 +26,7 @@ FILL = {ObstacleKind.LAND: "#d8c9a3", ObstacleKind.ISLAND: "#d8c9a3",
 WATER = "#eef5fb"
 
 
-def _patch(polygon: Polygon, **kwargs: object) -> PathPatch:
+def patch(polygon: Polygon, **kwargs: object) -> PathPatch:
     """A matplotlib patch of a polygon with holes, in plan-view axes (east, north)."""
     vertices, codes = [], []
     for ring in [polygon.exterior, *polygon.interiors]:
@@ -46,12 +45,12 @@ def draw_chart(ax: Axes, chart: Chart, field: ObstacleField | None = None,
     hazards = {o.name for o in (field.hazards if field is not None else chart.obstacles)}
     if chart.extent is not None:
         for part in getattr(chart.extent, "geoms", [chart.extent]):
-            ax.add_patch(_patch(part, facecolor=WATER, edgecolor="0.6", linewidth=0.8,
+            ax.add_patch(patch(part, facecolor=WATER, edgecolor="0.6", linewidth=0.8,
                                 zorder=0))
     for obstacle in chart.obstacles:
         hazard = obstacle.name in hazards
         colour = FILL[obstacle.kind]
-        ax.add_patch(_patch(obstacle.polygon, facecolor=colour if hazard else "none",
+        ax.add_patch(patch(obstacle.polygon, facecolor=colour if hazard else "none",
                             edgecolor="0.3" if hazard else colour, linewidth=0.8,
                             hatch=None if obstacle.kind is not ObstacleKind.SHOAL or hazard
                             else "..", zorder=2))
@@ -69,7 +68,7 @@ def draw_chart(ax: Axes, chart: Chart, field: ObstacleField | None = None,
                Patch(facecolor=FILL[ObstacleKind.PIER], edgecolor="0.3", label="pier")]
     if field is not None and field.safety_distance_m > 0.0:
         for part in field.parts:
-            ax.add_patch(_patch(part, facecolor="none", edgecolor=style.BOUND,
+            ax.add_patch(patch(part, facecolor="none", edgecolor=style.BOUND,
                                 linestyle="--", linewidth=0.7, zorder=3))
         handles.append(Patch(facecolor="none", edgecolor=style.BOUND, linestyle="--",
                              label=f"safety distance {field.safety_distance_m:g} m"))
@@ -103,24 +102,3 @@ def chart_figure(chart: Chart, path: str | Path, field: ObstacleField | None = N
     ax.legend(handles=handles, loc="upper left", fontsize=8)
     ax.set_title(title or chart.name)
     return style.save(fig, Path(path))
-
-
-def draw_record_chart(ax: Axes, scenario: dict[str, object],
-                      points: np.ndarray) -> list[Patch]:
-    """Draw the chart of a run's scenario (its ``chart`` section, as recorded) under the
-    tracks, with the NMPC's buffered zone, and zoom on ``points`` (``(n, 2)`` north,
-    east m, padded); nothing without a chart. Returns legend handles."""
-    raw = scenario.get("chart")
-    if raw is None:
-        return []
-    cfg = ChartConfig.model_validate(raw)
-    chart = build_chart(cfg, source=str(scenario.get("scenario", "")))
-    handles = draw_chart(ax, chart, build_field(cfg, chart), labels=True)
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    pts = pts[np.all(np.isfinite(pts), axis=1)]
-    if pts.size:
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        pad = 0.15 * float(np.max(hi - lo)) + 200.0
-        ax.set_xlim(lo[1] - pad, hi[1] + pad)
-        ax.set_ylim(lo[0] - pad, hi[0] + pad)
-    return handles

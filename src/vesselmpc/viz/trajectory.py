@@ -24,10 +24,10 @@ from matplotlib.text import Annotation
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.viz import geometry as geo
 from vesselmpc.viz import style
-from vesselmpc.viz.chart import draw_record_chart
 from vesselmpc.viz.geodetic_axes import add_latlon_axes
 from vesselmpc.viz.labels import run_title
 from vesselmpc.viz.placement import LabelGroup, arrange_labels
+from vesselmpc.viz.record_chart import draw_record_chart
 
 REGULAR_MARKS = 6
 """Number of regular times at which ships are drawn on the overview."""
