@@ -76,7 +76,7 @@ def test_the_picture_and_the_hazards_are_drawn(picture: CellPicture, tmp_path: P
     handles = draw_cell_picture(ax, picture) + draw_hazard_outlines(ax, chart,
                                                                     build_field(cfg, chart))
     labels = [str(h.get_label()) for h in handles]
-    assert "safety contour (7 m: draught + UKC)" in labels and "hazards (controller)" in labels
+    assert "safety contour 7 m" in labels and "hazards (controller)" in labels
     fills = {tuple(np.round(p.get_facecolor()[:3], 3)) for p in ax.patches}
     for depth in (3.0, 8.0, 15.0):  # the window holds each band
         assert tuple(np.round(to_rgb(depth_colour(depth, 7.0)), 3)) in fills

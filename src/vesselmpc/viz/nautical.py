@@ -90,16 +90,15 @@ def draw_cell_picture(ax: Axes, picture: CellPicture) -> list[Patch | Line2D]:
             _lines(ax, g, color=colour, lw=0.8, ls=":", zorder=0.7)
     return [
         Patch(facecolor=VERY_SHALLOW, label=f"depth < {SHALLOW_CONTOUR_M:g} m"),
-        Patch(facecolor=MEDIUM_SHALLOW, label=f"{SHALLOW_CONTOUR_M:g} m to safety contour"),
-        Patch(facecolor=MEDIUM_DEEP, label=f"safety contour to {DEEP_CONTOUR_M:g} m"),
-        Patch(facecolor=DEEP, edgecolor="0.6", label=f">= {DEEP_CONTOUR_M:g} m"),
+        Patch(facecolor=MEDIUM_SHALLOW, label=f"{SHALLOW_CONTOUR_M:g} m to contour"),
+        Patch(facecolor=MEDIUM_DEEP, label=f"contour to {DEEP_CONTOUR_M:g} m"),
+        Patch(facecolor=DEEP, edgecolor="0.6", label=f"depth >= {DEEP_CONTOUR_M:g} m"),
         Patch(facecolor=LAND, edgecolor="0.35", label="land"),
         Line2D([], [], color=SAFETY_CONTOUR, lw=1.6,
-               label=f"safety contour ({limit:g} m: draught + UKC)"),
+               label=f"safety contour {limit:g} m"),
         Line2D([], [], ls="none", marker="o", mfc="none", mec=ISOLATED_DANGER,
                label="isolated danger"),
-        Line2D([], [], ls="none", marker="+", color="black", label="danger (obstruction, "
-               "wreck, rock)"),
+        Line2D([], [], ls="none", marker="+", color="black", label="danger"),
         Line2D([], [], ls="none", marker="s", color="black", ms=3, label="fixed structure"),
     ]
 
