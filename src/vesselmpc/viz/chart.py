@@ -38,6 +38,18 @@ def patch(polygon: Polygon, **kwargs: object) -> PathPatch:
     return PathPatch(path, **kwargs)  # type: ignore[arg-type]
 
 
+def draw_safety_zone(ax: Axes, field: ObstacleField) -> list[Patch]:
+    """The zone the NMPC keeps off (the hazards grown by the safety distance), dashed;
+    its legend handle (none without a safety distance)."""
+    if field.safety_distance_m <= 0.0:
+        return []
+    for part in field.parts:
+        ax.add_patch(patch(part, facecolor="none", edgecolor=style.BOUND, linestyle="--",
+                           linewidth=0.7, zorder=3))
+    return [Patch(facecolor="none", edgecolor=style.BOUND, linestyle="--",
+                  label=f"safety distance {field.safety_distance_m:g} m")]
+
+
 def draw_chart(ax: Axes, chart: Chart, field: ObstacleField | None = None,
                labels: bool = True) -> list[Patch]:
     """Draw ``chart`` on plan-view axes; with ``field``, its hazards filled and the
@@ -46,14 +58,14 @@ def draw_chart(ax: Axes, chart: Chart, field: ObstacleField | None = None,
     if chart.extent is not None:
         for part in getattr(chart.extent, "geoms", [chart.extent]):
             ax.add_patch(patch(part, facecolor=WATER, edgecolor="0.6", linewidth=0.8,
-                                zorder=0))
+                               zorder=0))
     for obstacle in chart.obstacles:
         hazard = obstacle.name in hazards
         colour = FILL[obstacle.kind]
         ax.add_patch(patch(obstacle.polygon, facecolor=colour if hazard else "none",
-                            edgecolor="0.3" if hazard else colour, linewidth=0.8,
-                            hatch=None if obstacle.kind is not ObstacleKind.SHOAL or hazard
-                            else "..", zorder=2))
+                           edgecolor="0.3" if hazard else colour, linewidth=0.8,
+                           hatch=None if obstacle.kind is not ObstacleKind.SHOAL or hazard
+                           else "..", zorder=2))
         if labels:
             c = obstacle.polygon.representative_point()
             text = obstacle.name if obstacle.depth_m is None \
@@ -66,12 +78,8 @@ def draw_chart(ax: Axes, chart: Chart, field: ObstacleField | None = None,
                Patch(facecolor="none", edgecolor=FILL[ObstacleKind.SHOAL], hatch="..",
                      label="shoal (deep enough)"),
                Patch(facecolor=FILL[ObstacleKind.PIER], edgecolor="0.3", label="pier")]
-    if field is not None and field.safety_distance_m > 0.0:
-        for part in field.parts:
-            ax.add_patch(patch(part, facecolor="none", edgecolor=style.BOUND,
-                                linestyle="--", linewidth=0.7, zorder=3))
-        handles.append(Patch(facecolor="none", edgecolor=style.BOUND, linestyle="--",
-                             label=f"safety distance {field.safety_distance_m:g} m"))
+    if field is not None:
+        handles.extend(draw_safety_zone(ax, field))
     ax.set_aspect("equal")
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")

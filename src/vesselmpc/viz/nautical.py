@@ -20,8 +20,7 @@ from vesselmpc.charts.chart import Chart
 from vesselmpc.charts.enc_picture import CellPicture
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.charts.obstacle import ObstacleKind
-from vesselmpc.viz import style
-from vesselmpc.viz.chart import FILL, patch
+from vesselmpc.viz.chart import FILL, draw_safety_zone, patch
 
 SHALLOW_CONTOUR_M = 2.0
 """The shallow contour (m): depth areas shallower are the darkest blue (S-52 DEPVS)."""
@@ -117,11 +116,6 @@ def draw_hazard_outlines(ax: Axes, chart: Chart, field: ObstacleField
     handles: list[Patch | Line2D] = [
         Patch(facecolor="none", edgecolor=HAZARD_EDGE, label="hazards (controller)"),
         Patch(facecolor="none", edgecolor="0.5", linestyle=":", label="chart corridor")]
-    if field.safety_distance_m > 0.0:
-        for part in field.parts:
-            ax.add_patch(patch(part, facecolor="none", edgecolor=style.BOUND,
-                               linestyle="--", linewidth=0.7, zorder=3))
-        handles.append(Patch(facecolor="none", edgecolor=style.BOUND, linestyle="--",
-                             label=f"safety distance {field.safety_distance_m:g} m"))
+    handles.extend(draw_safety_zone(ax, field))
     ax.set_aspect("equal")
     return handles
