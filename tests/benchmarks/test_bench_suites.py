@@ -35,3 +35,26 @@ def test_slots_suite_keeps_the_far_islands_out_of_the_fill(
     assert cases["100 islands + 10000 outside"]["mean_active_slots"] == \
         cases["100 islands"]["mean_active_slots"]
     assert cases["fjord_approach route"]["mean_active_slots"] > 0.0
+
+
+@pytest.mark.slow  # two closed-loop runs and five reads of the NOAA cell
+@pytest.mark.acados
+def test_charts_suite_runs_the_real_cell_beside_open_sea(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "--suite", "charts", "--cell-only", "--duration", "100",
+                 "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    runs = result["runs"]
+    assert list(runs) == ["enc_chesapeake_crossing, open sea",
+                          "enc_chesapeake_crossing, US4MD81M"]
+    sea, cell = runs.values()
+    assert sea["steps"] == cell["steps"] == 20
+    assert sea["grounding"] is None and cell["grounding"] is False
+    assert sea["ratio"]["controller_step_cpu_ms_p99"] == 1.0
+    for case in runs.values():
+        stats = case["controller_step_cpu_ms"]
+        assert stats["median"] <= stats["p99"] <= stats["max"]
+    load = result["load"]
+    assert load["cell"] == "US4MD81M.000" and load["loads"] == 5
+    assert load["polygons"] >= 1
+    assert load["read_ms"]["median"] <= load["read_ms"]["max"]

@@ -51,7 +51,12 @@ def whole(cell: Cell) -> Chart:
 def test_the_shipped_cell_resolves_by_name() -> None:
     assert resolve_chart("US4MD81M") == BASE
     assert resolve_chart("US4MD81M.000") == BASE
-    assert (CELL_DIR / "NOTICE").read_text().count("NOT FOR NAVIGATION") == 1
+    notice = (CELL_DIR / "NOTICE").read_text()
+    assert notice.count("NOT FOR NAVIGATION") == 1
+    # NOAA's ENC User Agreement, section 3 in NOAA's words, with its address
+    assert "https://www.charts.noaa.gov/ENCs/ENC_Agreement.shtml" in notice
+    assert "3. Limitations on Use" in notice and "NOT considered" in notice
+    assert "https://nauticalcharts.noaa.gov/charts/noaa-enc.html" in notice
 
 
 def test_layers_and_counts_are_gdals(cell: Cell) -> None:
