@@ -40,6 +40,11 @@ RUN_FIELDS: list[tuple[str, str]] = [
     ("back_on_route", "bool"), ("back_on_route_after_last_cpa_s", "float64"),
     ("last_cpa_s", "float64"),
     ("first_alteration_side", "string"), ("first_alteration_t_s", "float64"),
+    *[(name, "int64") for name in ("alterations", "course_alterations", "speed_alterations",
+                                   "engaged_targets", "not_held_targets",
+                                   "no_starboard_alteration_targets",
+                                   "port_at_cpa_targets")],
+    ("route_deviation_end_m", "float64"), ("on_route_at_end", "bool"),
     ("variant", "string"), ("encounter_index", "int64"),
     ("grounding", "bool"), ("min_obstacle_clearance_m", "float64"),
     ("nearest_obstacle", "string"), ("obstacle_escape_steps", "int64"),
@@ -67,6 +72,9 @@ TARGET_FIELDS: list[tuple[str, str]] = [
     ("first_alteration_side", "string"), ("first_alteration_size_deg", "float64"),
     ("port_turn_17c", "bool"), ("crossed_ahead_m", "float64"),
     ("min_clearance_m", "float64"), ("domain_violation_samples", "int64"),
+    ("alterations", "int64"), ("engaged", "bool"), ("starboard_alteration", "bool"),
+    ("held", "bool"), ("given_up_before_cpa_s", "float64"),
+    ("cpa_heading_deviation_deg", "float64"), ("port_of_route_at_cpa", "bool"),
 ]
 """Columns of the per-target table (name, Arrow type)."""
 

@@ -7,6 +7,8 @@ ship that has given way leaves it for good. In the source's tracking mode the
 route is the reference path itself.
 
 - :func:`polyline_distance`: distance (m) of points to a polyline;
+- :func:`cross_track`: the same distance, signed: + to starboard of the route (seen
+  along its direction), - to port;
 - :func:`route_course`: the course the route asks for (rad) at each sample: the
   bearing of the nearest leg in planned mode, the reference's heading at the time in
   tracking mode.
@@ -62,6 +64,20 @@ def _nearest_leg(points: FloatArray,
 def polyline_distance(points: FloatArray, path: FloatArray) -> FloatArray:
     """Distance (m) of each point ``(n, 2)`` to the polyline ``(m, 2)``."""
     return _nearest_leg(np.asarray(points, dtype=float), np.asarray(path, dtype=float))[0]
+
+
+def cross_track(record: Any, positions: FloatArray) -> FloatArray:
+    """Signed distance (m) of positions ``(n, 2)`` from the route (see :func:`route_of`):
+    + to starboard of the nearest leg (seen along the route), - to port."""
+    path = route_of(record)[0]
+    pts = np.asarray(positions, dtype=float)
+    dist, leg = _nearest_leg(pts, path)
+    seg = path[leg + 1] - path[leg]
+    rel = pts - path[leg]
+    # NED, heading clockwise from north: a point to starboard of the leg has a
+    # positive cross product leg x offset (north * east' - east * north')
+    side = np.sign(seg[:, 0] * rel[:, 1] - seg[:, 1] * rel[:, 0])
+    return np.asarray(np.where(side < 0.0, -dist, dist))
 
 
 def route_distance(record: Any, positions: FloatArray) -> FloatArray:

@@ -22,6 +22,14 @@ when the surge speed is near zero):
   within the run); ``back_on_route`` is True when that is at most
   ``BACK_ON_ROUTE_S``; ``last_cpa_s`` is the time of the last CPA (s), so a run that
   ended less than ``BACK_ON_ROUTE_S`` after it can be told apart.
+- *route deviation*: ``max_route_deviation_m``, the largest distance (m) of own ship
+  from the route over the run (cross-track, :mod:`vesselmpc.evaluation.route`);
+  ``route_deviation_end_m`` that distance at the end of the run, ``on_route_at_end``
+  True when it is at most ``BACK_ON_ROUTE_M``.
+- *alterations* (run and per target) and their episodes:
+  :mod:`vesselmpc.evaluation.manoeuvres`; whether an alteration for a head-on or
+  give-way ship was held until past and clear, and own heading at its CPA:
+  :mod:`vesselmpc.evaluation.holding`.
 """
 
 from __future__ import annotations
@@ -35,7 +43,9 @@ from vesselmpc.control.envelope import Envelope
 from vesselmpc.conventions import StateIndex, wrap_angle
 from vesselmpc.evaluation.alteration import ALTERATION_THRESHOLD_DEG, first_alterations
 from vesselmpc.evaluation.crossing import crossed_ahead_distance
+from vesselmpc.evaluation.holding import holding_metrics
 from vesselmpc.evaluation.labels import labelled
+from vesselmpc.evaluation.manoeuvres import alteration_metrics, course_changes
 from vesselmpc.evaluation.route import polyline_distance, route_of
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.targets.motion import KinematicsColumn
@@ -114,6 +124,15 @@ def seamanship_metrics(record: SimulationRecord) -> dict[str, Any]:
                     tgt[:, KinematicsColumn.NORTH:KinematicsColumn.EAST + 1],
                     tgt[:, KinematicsColumn.HEADING], k_gw)
         per_target.append(item)
+    cpa_by_id = {t["id"]: t_cpa for t, t_cpa in zip(per_target, cpa_times, strict=True)}
+    course = course_changes(record)
+    alterations = alteration_metrics(record, cpa_by_id, course)
+    holding = holding_metrics(record, cpa_by_id, course)
+    for item in per_target:
+        item["alterations"] = alterations["target_alterations"][item["id"]]
+        item.update(holding["targets"][item["id"]])
+    out.update({k: v for k, v in alterations.items() if k != "target_alterations"})
+    out.update({k: v for k, v in holding.items() if k != "targets"})
     out["targets"] = per_target
     out["crossings_ahead"] = int(sum(t["crossed_ahead_m"] is not None for t in per_target))
     out["port_turns_17c"] = int(sum(t["port_turn_17c"] for t in per_target))
@@ -121,6 +140,8 @@ def seamanship_metrics(record: SimulationRecord) -> dict[str, Any]:
     out["last_cpa_s"] = float(last_cpa)
     off = polyline_distance(own[:, StateIndex.X:StateIndex.Y + 1], route)
     out["max_route_deviation_m"] = float(np.max(off))
+    out["route_deviation_end_m"] = float(off[-1])
+    out["on_route_at_end"] = bool(off[-1] <= BACK_ON_ROUTE_M)
     after = ft >= last_cpa
     bad = np.flatnonzero(after & (off > BACK_ON_ROUTE_M))
     if bad.size == 0:

@@ -4,8 +4,10 @@ Flattens the run summary's honest accounting (``solver_failures``, ``rescued_ste
 ``fallback_steps``, ``last_resort_steps``, ``boxed_in_steps``, ``qp_failures``,
 ``qp_failure_steps``) and the seamanship figures of
 :mod:`vesselmpc.evaluation.seamanship` (first alteration per target, rule-17(c) port turns,
-crossings ahead, envelope excursions, back on route, whole-run domain clearance) into
-the run row and the per-target rows.
+crossings ahead, envelope excursions, back on route, whole-run domain clearance; the
+alterations of :mod:`vesselmpc.evaluation.manoeuvres`, the holding figures of
+:mod:`vesselmpc.evaluation.holding` and the route deviation at the end) into the run
+row and the per-target rows.
 """
 
 from __future__ import annotations
@@ -19,6 +21,9 @@ from vesselmpc.evaluation.tracking import tracking_metrics
 from vesselmpc.sim.recording import SimulationRecord
 
 _NAN = math.nan
+_RUN_COUNTS = ("alterations", "course_alterations", "speed_alterations", "engaged_targets",
+               "not_held_targets", "no_starboard_alteration_targets", "port_at_cpa_targets")
+_TARGET_FLAGS = ("engaged", "starboard_alteration", "held", "port_of_route_at_cpa")
 _ACCOUNTING = ("solver_failures", "rescued_steps", "fallback_steps", "last_resort_steps",
                "boxed_in_steps", "qp_failures", "qp_failure_steps")
 
@@ -36,6 +41,10 @@ def seamanship_columns(record: SimulationRecord) -> tuple[dict[str, Any],
     for key in ("speed_excursion_steps", "rate_of_turn_excursion_steps", "port_turns_17c",
                 "crossings_ahead"):
         run[key] = int(enc.get(key, 0))
+    for key in _RUN_COUNTS:
+        run[key] = int(enc.get(key, 0))
+    run["route_deviation_end_m"] = _num(enc.get("route_deviation_end_m"))
+    run["on_route_at_end"] = bool(enc.get("on_route_at_end", True))
     run["domain_violation_samples"] = int(enc.get("domain_violations", 0))
     run["min_clearance_m"] = _num(enc.get("min_clearance_m"))
     surge = enc.get("surge_range_m_s", [_NAN, _NAN])
@@ -52,7 +61,13 @@ def seamanship_columns(record: SimulationRecord) -> tuple[dict[str, Any],
             "label": item.get("label"), "port_turn_17c": bool(item.get("port_turn_17c")),
             "crossed_ahead_m": _num(item.get("crossed_ahead_m")),
             "min_clearance_m": _num(item.get("min_clearance_m")),
-            "domain_violation_samples": int(item.get("domain_violations", 0))}
+            "domain_violation_samples": int(item.get("domain_violations", 0)),
+            "alterations": int(item.get("alterations", 0)),
+            "given_up_before_cpa_s": _num(item.get("given_up_before_cpa_s")),
+            "cpa_heading_deviation_deg": _num(item.get("cpa_heading_deviation_deg"))}
+        for key in _TARGET_FLAGS:  # None: does not apply (not engaged, no alteration)
+            value = item.get(key)
+            row[key] = None if value is None else bool(value)
         for key in ("t_s", "range_m", "tcpa_s", "size_deg"):
             row[f"first_alteration_{key}"] = _NAN if fa is None else float(fa[key])
         row["first_alteration_side"] = None if fa is None else fa["side"]
