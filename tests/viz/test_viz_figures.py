@@ -152,3 +152,28 @@ def test_cpa_labels_do_not_overlap() -> None:
         assert frame.x0 <= box.x0 and box.x1 <= frame.x1
         assert frame.y0 <= box.y0 and box.y1 <= frame.y1
         assert not any(box.overlaps(o) for o in others)
+
+
+def test_heading_panel_shades_the_alteration_and_return_episodes(
+        head_on: SimulationRecord) -> None:
+    import matplotlib.pyplot as plt
+
+    from vesselmpc.evaluation.encounter import encounter_metrics
+    from vesselmpc.viz.timeseries import EPISODE_COLOURS, _mark_episodes
+
+    expected = encounter_metrics(head_on)["alteration_episodes"]
+    assert [e["kind"] for e in expected] == ["alteration", "return"]
+    fig, ax = plt.subplots()
+    try:
+        assert _mark_episodes(ax, head_on, -180.0)
+        spans = [p for p in ax.patches if p.get_facecolor()[:3] != (1.0, 1.0, 1.0)]
+        assert len(spans) == len(expected)
+        for patch, ep in zip(spans, expected, strict=True):
+            x0, x1 = patch.get_path().get_extents(patch.get_transform()).intervalx
+            data = ax.transData.inverted().transform([[x0, 0.0], [x1, 0.0]])[:, 0]
+            assert data == pytest.approx([ep["start_s"], ep["end_s"]], abs=1.0)
+            assert patch.get_facecolor()[:3] == pytest.approx(
+                tuple(int(EPISODE_COLOURS[ep["kind"]][i:i + 2], 16) / 255 for i in (1, 3, 5)))
+        assert any("stbd" in t.get_text() for t in ax.texts)
+    finally:
+        plt.close(fig)

@@ -1,6 +1,8 @@
 """Time histories: states against references, inputs with bounds, bias and its estimate,
 solve time with requirement R7, distances to targets with the domain line and the
-COLREGs situation of each target.
+COLREGs situation of each target. With targets, the heading panel shades own ship's
+alteration and return episodes (:mod:`vesselmpc.evaluation.manoeuvres`) and draws the
+route's course.
 
 Units on the axes: m, m/s, deg, deg/s, kN, kN·m, ms, s. The own ship is drawn from
 the plant's fine grid, references, commands and estimates from the control grid.
@@ -76,6 +78,7 @@ def plot_states(record: SimulationRecord, path: Path) -> Path:
         ("yaw rate r [deg/s]", "yaw rate", np.degrees(fx[:, 5]), np.degrees(xr[:, 5])),
     ]
     low = style.angle_window(*[a for p in panels if "[deg]" in p[0] for a in p[2:]])
+    marked = _mark_episodes(axes.flat[2], record, low) if record.n_targets else False
     for ax, (label, title, own, ref) in zip(axes.flat, panels, strict=False):
         if "[deg]" in label:
             ax.plot(*style.break_at_wraps(ft, own, low), color=style.OWN)
@@ -96,10 +99,53 @@ def plot_states(record: SimulationRecord, path: Path) -> Path:
         _time_axis(ax)
     fig.suptitle(f"{run_title(record)}: states and reference "
                  "(angles in one 360 deg window, a gap at each wrap)")
-    _legend_below(fig, [("own ship (plant, fine grid)", {"color": style.OWN}),
-                        ("reference (control grid)", {"ls": "--", "color": style.REFERENCE}),
-                        ("position error", {"color": "C3"})])
+    entries = [("own ship (plant, fine grid)", {"color": style.OWN}),
+               ("reference (control grid)", {"ls": "--", "color": style.REFERENCE}),
+               ("position error", {"color": "C3"})]
+    if not marked:
+        _legend_below(fig, entries)
+        return style.save(fig, path)
+    handles: list[Any] = [Line2D([], [], **line) for _, line in entries]
+    handles += [Line2D([], [], ls=":", color=ROUTE_COURSE),
+                *[Patch(color=c, alpha=EPISODE_ALPHA) for c in EPISODE_COLOURS.values()]]
+    names = [label for label, _ in entries] + ["route's course", "alteration (held)",
+                                               "return / easing"]
+    fig.legend(handles, names, loc="outside lower center", ncols=3, frameon=False)
     return style.save(fig, path)
+
+
+EPISODE_COLOURS = {"alteration": "#27ae60", "return": "#e67e22"}
+"""Shading of the alteration and return episodes on the heading panel."""
+EPISODE_ALPHA = 0.22
+ROUTE_COURSE = "0.45"
+ALTERATION_TEXT = "#1e8449"
+SIDE_TEXT = {"starboard": "stbd", "port": "port"}
+
+
+def _mark_episodes(ax: Axes, record: SimulationRecord, low: float) -> bool:
+    """Shade the course alteration and return episodes of
+    :mod:`vesselmpc.evaluation.manoeuvres` on the heading panel, label each alteration
+    with its side and size, and draw the route's course; True when drawn."""
+    from vesselmpc.evaluation.manoeuvres import course_changes, episodes
+    from vesselmpc.evaluation.route import route_course
+
+    ft, fx = np.asarray(record.fine_t), np.asarray(record.fine_x)
+    course = route_course(record, ft, fx[:, :2])
+    ax.plot(*style.break_at_wraps(ft, course, low), ls=":", color=ROUTE_COURSE, lw=1.2)
+    row = 0
+    for ep in episodes(course_changes(record), float(ft[-1])):
+        ax.axvspan(ep["start_s"], ep["end_s"], color=EPISODE_COLOURS[ep["kind"]],
+                   alpha=EPISODE_ALPHA, lw=0)
+        if ep["kind"] != "alteration":
+            continue
+        # each alteration starts with a line and its size and side (rows alternate, so
+        # alterations in quick succession stay legible)
+        ax.axvline(ep["start_s"], color=ALTERATION_TEXT, lw=0.8)
+        ax.annotate(f'{ep["size_deg"]:.0f}° {SIDE_TEXT[ep["side"]]}', (ep["start_s"], 1.0),
+                    xycoords=("data", "axes fraction"), xytext=(2, -2 - 9 * (row % 2)),
+                    textcoords="offset points", va="top", fontsize=7, color=ALTERATION_TEXT)
+        row += 1
+    return True
 
 
 def _bound(limits: dict[str, Any], key: str) -> float | None:
