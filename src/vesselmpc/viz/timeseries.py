@@ -99,9 +99,10 @@ def plot_states(record: SimulationRecord, path: Path) -> Path:
         _time_axis(ax)
     fig.suptitle(f"{run_title(record)}: states and reference "
                  "(angles in one 360 deg window, a gap at each wrap)")
-    entries = [("own ship (plant, fine grid)", {"color": style.OWN}),
-               ("reference (control grid)", {"ls": "--", "color": style.REFERENCE}),
-               ("position error", {"color": "C3"})]
+    entries: list[tuple[str, dict[str, Any]]] = [
+        ("own ship (plant, fine grid)", {"color": style.OWN}),
+        ("reference (control grid)", {"ls": "--", "color": style.REFERENCE}),
+        ("position error", {"color": "C3"})]
     if not marked:
         _legend_below(fig, entries)
         return style.save(fig, path)
