@@ -3,7 +3,9 @@
 Sections: ``[campaign]`` (name, seed, runs, duration, backend), ``[generator]`` (the
 encounter distributions, :class:`~vesselmpc.encounters.settings.GeneratorConfig`),
 ``[imazu]`` (optional: run the fixed Imazu cases instead of random draws,
-:class:`~vesselmpc.encounters.imazu.ImazuConfig`),
+:class:`~vesselmpc.encounters.imazu.ImazuConfig`), ``[fixed]`` (optional: named
+encounters given by course, speed ratio and crossing offset,
+:class:`~vesselmpc.encounters.fixed.FixedConfig`),
 ``[scenario]`` (``overrides`` applied to every generated scenario, in the
 ``key.path=value`` form of ``vesselmpc run --set``) and ``[scoring]``
 (:class:`~vesselmpc.evaluation.scoring_config.ScoringConfig`). Unknown keys are errors
@@ -22,6 +24,7 @@ from typing import Annotated, Any
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from vesselmpc.control.backends import DEFAULT_BACKEND, BackendName
+from vesselmpc.encounters.fixed import FixedConfig, fixed_scenarios
 from vesselmpc.encounters.generator import (
     GeneratedScenario,
     generate_scenario,
@@ -110,10 +113,26 @@ class CampaignSpec(Strict):
     scenario: ScenarioSettings = ScenarioSettings()
     scoring: ScoringConfig = ScoringConfig()
     imazu: ImazuConfig | None = None
+    fixed: FixedConfig | None = None
     variants: list[Variant] = []
 
     @model_validator(mode="after")
     def _timing(self) -> CampaignSpec:
+        if self.fixed is not None:
+            if self.imazu is not None:
+                raise ConfigError("fixed", "not with [imazu] (give one set of fixed cases)")
+            if self.variants:
+                raise ConfigError("variants", "not with [fixed] (list each setting as a case)")
+            expected = self.fixed.runs(self.generator)
+            if self.campaign.runs != expected:
+                raise ConfigError("campaign.runs", f"the fixed cases make {expected} runs "
+                                  f"({len(self.fixed.cases)} cases x "
+                                  f"{len(self.generator.domains)} domains), got "
+                                  f"{self.campaign.runs}")
+            latest = self.fixed.tcpa + self.fixed.post_cpa
+            if latest > self.campaign.duration:
+                raise ConfigError("fixed.tcpa", f"tcpa plus post_cpa ({latest:g} s) exceeds "
+                                  f"campaign.duration ({self.campaign.duration:g} s)")
         if self.imazu is not None:
             expected = self.imazu.runs(self.generator)
             if self.campaign.runs != expected:
@@ -126,7 +145,8 @@ class CampaignSpec(Strict):
                 raise ConfigError("imazu.tcpa", f"tcpa plus post_cpa ({latest:g} s) exceeds "
                                   f"campaign.duration ({self.campaign.duration:g} s)")
         latest = self.generator.tcpa[1] + self.generator.post_cpa
-        if self.imazu is None and latest > self.campaign.duration:  # Imazu: its own tcpa
+        fixed_cases = self.imazu is not None or self.fixed is not None  # their own tcpa
+        if not fixed_cases and latest > self.campaign.duration:
             raise ConfigError("generator.tcpa", f"the latest TCPA plus post_cpa ({latest:g} s) "
                               f"exceeds campaign.duration ({self.campaign.duration:g} s)")
         if self.variants and self.imazu is not None:
@@ -157,6 +177,11 @@ class CampaignSpec(Strict):
         variants, each of those encounters under every variant (run ``index`` =
         ``variant * runs + encounter``)."""
         count = self.campaign.runs - start if runs is None else runs
+        if self.fixed is not None:
+            cases = fixed_scenarios(self.fixed, self.generator, self.campaign.duration,
+                                    self.campaign.name, self.scenario.overrides,
+                                    self.campaign.pad_targets)
+            return cases[start:start + count]
         if self.imazu is not None:
             cases = imazu_scenarios(self.imazu, self.generator, self.campaign.duration,
                                     self.campaign.name, self.scenario.overrides,

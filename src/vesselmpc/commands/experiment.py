@@ -9,6 +9,13 @@ instead one JSON document with keys ``table_5_1`` and ``table_5_2`` (rows
 hull-mismatch and sensor-noise sweep of issue 12 (:mod:`vesselmpc.experiments.lag`);
 with ``--json`` stdout is exactly one JSON document (runs and acceptance checks), the
 table goes to stderr.
+
+``vesselmpc experiment seamanship [--json] [--workers N] [--set NAME,...] [--limit N]
+[--out DIR]`` runs issue 27's acceptance (:mod:`vesselmpc.experiments.seamanship`):
+the shipped campaigns of each chosen set through the campaign runner, resumed in
+``OUT/<campaign>`` (so a second call runs only what is missing), and the
+``multi_target`` scenario; it prints each acceptance line with PASS/FAIL. With
+``--json`` stdout is one JSON document ``{"lines": [...], "campaigns": {...}, "pass"}``.
 """
 
 from __future__ import annotations
@@ -106,6 +113,55 @@ def _run_lag(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_seamanship(args: argparse.Namespace) -> int:
+    from vesselmpc.api import run
+    from vesselmpc.campaign import results
+    from vesselmpc.campaign.config import load_campaign_spec
+    from vesselmpc.campaign.runner import run_campaign
+    from vesselmpc.experiments import seamanship as study
+    from vesselmpc.json_output import dumps
+
+    sets: list[str] = args.sets or list(study.SETS)
+    out: Path = args.out
+    tables: dict[str, study.CampaignTables] = {}
+    campaigns: dict[str, dict[str, object]] = {}
+    scenario_summary = None
+    try:
+        if args.limit is not None and args.limit < 0:
+            raise ConfigError("--limit", f"must be >= 0, got {args.limit}")
+        if args.workers is not None and args.workers < 0:
+            raise ConfigError("--workers", f"must be >= 0, got {args.workers}")
+        for name in dict.fromkeys(c for s in sets for c in study.SETS[s]):
+            print(f"campaign {name} -> {out / name}", file=sys.stderr)
+            outcome = run_campaign(load_campaign_spec(name), out / name, workers=args.workers,
+                                   resume=True, limit=args.limit, progress=not args.json,
+                                   plots=False)
+            tables[name] = study.CampaignTables(results.read_runs(outcome.out_dir),
+                                                results.read_targets(outcome.out_dir),
+                                                outcome.summary)
+            campaigns[name] = {"out": str(outcome.out_dir), "runs": outcome.summary["runs"],
+                               "planned": outcome.summary.get("planned"),
+                               "executed": outcome.executed, "failures":
+                               outcome.summary["failures"]}
+        if "multi_target" in sets:
+            print(f"scenario {study.SCENARIO}", file=sys.stderr)
+            result = run(study.SCENARIO)
+            scenario_summary = result.summary
+            (out / study.SCENARIO).mkdir(parents=True, exist_ok=True)
+            (out / study.SCENARIO / "summary.json").write_text(dumps(scenario_summary,
+                                                                     indent=1))
+    except VesselMPCError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    lines = [x for s in sets for x in study.set_lines(s, tables, scenario_summary)]
+    text = study.format_lines(lines)
+    print(text, file=sys.stderr if args.json else sys.stdout)
+    if args.json:
+        emit_json({"lines": lines, "campaigns": campaigns,
+                   "pass": all(x["pass"] for x in lines)})
+    return 0
+
+
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = subparsers.add_parser("experiment",
                                    help="reproduce a numerical study of the source")
@@ -152,3 +208,25 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     sweep.add_argument("--backend", default=DEFAULT_BACKEND, choices=builtin_backends(),
                        help="solver backend")
     sweep.set_defaults(func=_run_lag)
+    from vesselmpc.experiments import seamanship
+
+    sea = studies.add_parser(
+        "seamanship", help="issue 27: alterations, holding, passing distance, route, rule 17",
+        description="Runs the shipped campaigns of each acceptance set of issue 27 with the "
+                    "campaign runner (resumed in OUT/<campaign>) and the multi_target "
+                    "scenario, and prints every acceptance figure against its threshold.")
+    add_json_flag(sea, "the acceptance lines and the campaigns (the text goes to stderr)")
+    sea.add_argument("--set", dest="sets", type=_names(tuple(seamanship.SETS)), default=None,
+                     metavar="NAME[,NAME...]",
+                     help=f"acceptance sets, comma-separated, from {','.join(seamanship.SETS)} "
+                          "(default: all)")
+    sea.add_argument("--workers", type=int, default=None,
+                     help="worker processes per campaign (default: CPU count; 0: in this "
+                          "process)")
+    sea.add_argument("--limit", type=int, default=None,
+                     help="execute at most N pending runs of each campaign (the figures "
+                          "cover the runs finished so far)")
+    sea.add_argument("--out", type=Path, default=Path("results") / "seamanship",
+                     help="results directory, one subdirectory per campaign (default "
+                          "results/seamanship)")
+    sea.set_defaults(func=_run_seamanship)

@@ -11,34 +11,25 @@ target, 5-11 two, 12-22 three. In that transcription cases 5 and 8 are identical
 
 Geometry here: own ship starts at the origin at ``generator.own_speed`` heading north;
 the meeting point is ``(own_speed * tcpa, 0)``; target ``i`` starts at ``meeting -
-v_i * tcpa``. Each case runs once per domain of ``generator.domains`` (44 runs with
-circle and ellipse), with the domain sizes, vessels and the avoidability test of
-``[generator]``.
+v_i * tcpa`` (fixed encounters with every target on a collision course,
+:mod:`vesselmpc.encounters.fixed`). Each case runs once per domain of
+``generator.domains`` (44 runs with circle and ellipse), with the domain sizes, vessels
+and the avoidability test of ``[generator]``.
 """
 
 from __future__ import annotations
 
-import copy
-import math
 from collections.abc import Sequence
 from typing import Annotated
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from vesselmpc.colav.colregs import ColregsConfig, classify_geometry
-from vesselmpc.conventions import wrap_angle
-from vesselmpc.encounters.avoidability import check_avoidable
+from vesselmpc.colav.colregs import ColregsConfig
 from vesselmpc.encounters.draws import TargetDraw
-from vesselmpc.encounters.generator import (
-    GeneratedScenario,
-    _digest,
-    _scenario_data,
-)
+from vesselmpc.encounters.fixed import case_scenarios, crossing_targets
+from vesselmpc.encounters.generator import GeneratedScenario
 from vesselmpc.encounters.settings import GeneratorConfig
 from vesselmpc.errors import ConfigError
-from vesselmpc.models.library import get_vessel
-from vesselmpc.scenario.loader import apply_override, validate_scenario
 
 IMAZU_CASES: dict[int, tuple[tuple[float, float], ...]] = {
     1: ((180.0, 1.0),),
@@ -98,24 +89,8 @@ def case_targets(case: int, own_speed: float, tcpa: float,
     """The targets of Imazu ``case`` for own ship at the origin heading north."""
     if case not in IMAZU_CASES:
         raise ConfigError("imazu.cases", f"unknown Imazu case {case!r} (1-22)")
-    cfg = colregs or ColregsConfig()
-    meet = np.array([own_speed * tcpa, 0.0])
-    draws = []
-    for j, (course_deg, ratio) in enumerate(IMAZU_CASES[case]):
-        course = math.radians(course_deg)
-        speed = ratio * own_speed
-        start = meet - speed * tcpa * np.array([math.cos(course), math.sin(course)])
-        bearing = math.atan2(start[1], start[0])
-        alpha = wrap_angle(bearing + math.pi - course)
-        situation = classify_geometry(wrap_angle(bearing), alpha, wrap_angle(course), cfg)
-        draws.append(TargetDraw(
-            id=f"T{j + 1}", encounter=situation.value,  # type: ignore[arg-type]
-            bearing_deg=math.degrees(bearing), speed_ratio=ratio, tcpa=tcpa, dcpa=0.0,
-            dcpa_fraction=0.0, side=1, north=float(start[0]), east=float(start[1]),
-            course_deg=course_deg % 360.0, speed=speed,
-            initial_range=float(np.hypot(*start)), initial_bearing_deg=math.degrees(bearing),
-            initial_aspect_deg=math.degrees(alpha)))
-    return draws
+    return crossing_targets([(course, ratio, 0.0) for course, ratio in IMAZU_CASES[case]],
+                            own_speed, tcpa, colregs)
 
 
 def imazu_scenarios(imazu: ImazuConfig, generator: GeneratorConfig, duration: float,
@@ -125,24 +100,7 @@ def imazu_scenarios(imazu: ImazuConfig, generator: GeneratorConfig, duration: fl
     if imazu.tcpa + imazu.post_cpa > duration:
         raise ConfigError("imazu.tcpa", f"tcpa {imazu.tcpa:g} s plus post_cpa "
                           f"{imazu.post_cpa:g} s exceeds campaign.duration {duration:g} s")
-    spec = get_vessel(generator.own_vessel)
-    out = []
-    for c, case in enumerate(imazu.cases):
-        draws = case_targets(case, generator.own_speed, imazu.tcpa)
-        cv = [d.track() for d in draws]
-        for k, domain in enumerate(generator.domains):
-            index = c * len(generator.domains) + k
-            result = check_avoidable(cv, generator.own_speed, duration, domain,
-                                     generator.domain, spec, generator.avoidability)
-            description = (f"Imazu case {case}: {'+'.join(d.encounter for d in draws)} "
-                           f"({domain} domain)")
-            data = _scenario_data(name, index, duration, domain, draws, generator, pad_targets,
-                                  description)
-            data["scenario"]["source"] = "Imazu (1987) as in Sawada et al. (2021), Table 4"
-            for assignment in overrides:
-                apply_override(data, assignment)
-            scenario = validate_scenario(copy.deepcopy(data), source=f"{name} case {case}")
-            out.append(GeneratedScenario(index=index, run_id=f"{index:05d}-{_digest(data)}",
-                                         scenario=scenario, data=data, domain=domain,
-                                         targets=tuple(draws), avoidability=result))
-    return out
+    cases = [(f"Imazu case {case}", case_targets(case, generator.own_speed, imazu.tcpa))
+             for case in imazu.cases]
+    return case_scenarios(cases, generator, duration, name, overrides, pad_targets,
+                          "Imazu (1987) as in Sawada et al. (2021), Table 4")

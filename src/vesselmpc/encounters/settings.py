@@ -211,8 +211,8 @@ class GeneratorConfig(Strict):
     target_vessel: str = "abdelaal2018"
     target_length: Positive = 32.0
     target_beam: Positive = 9.0
-    min_targets: Annotated[int, Field(ge=1, le=5)] = 1
-    max_targets: Annotated[int, Field(ge=1, le=5)] = 1
+    min_targets: Annotated[int, Field(ge=1, le=10)] = 1
+    max_targets: Annotated[int, Field(ge=1, le=10)] = 1
     domains: Annotated[list[DomainType], Field(min_length=1)] = ["circle"]
     domain: DomainSizes = DomainSizes()
     mix: EncounterMix = EncounterMix()
