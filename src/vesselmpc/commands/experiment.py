@@ -120,6 +120,7 @@ def _run_seamanship(args: argparse.Namespace) -> int:
     from vesselmpc.campaign.runner import run_campaign
     from vesselmpc.experiments import seamanship as study
     from vesselmpc.json_output import dumps
+    from vesselmpc.paths import campaign_dir
 
     sets: list[str] = args.sets or list(study.SETS)
     out: Path = args.out
@@ -133,7 +134,9 @@ def _run_seamanship(args: argparse.Namespace) -> int:
             raise ConfigError("--workers", f"must be >= 0, got {args.workers}")
         for name in dict.fromkeys(c for s in sets for c in study.SETS[s]):
             print(f"campaign {name} -> {out / name}", file=sys.stderr)
-            outcome = run_campaign(load_campaign_spec(name), out / name, workers=args.workers,
+            # the shipped file, whatever the working directory holds under that name
+            spec = load_campaign_spec(campaign_dir() / f"{name}.toml")
+            outcome = run_campaign(spec, out / name, workers=args.workers,
                                    resume=True, limit=args.limit, progress=not args.json,
                                    plots=False)
             tables[name] = study.CampaignTables(results.read_runs(outcome.out_dir),
