@@ -123,27 +123,9 @@ class CampaignSpec(Strict):
                 raise ConfigError("fixed", "not with [imazu] (give one set of fixed cases)")
             if self.variants:
                 raise ConfigError("variants", "not with [fixed] (list each setting as a case)")
-            expected = self.fixed.runs(self.generator)
-            if self.campaign.runs != expected:
-                raise ConfigError("campaign.runs", f"the fixed cases make {expected} runs "
-                                  f"({len(self.fixed.cases)} cases x "
-                                  f"{len(self.generator.domains)} domains), got "
-                                  f"{self.campaign.runs}")
-            latest = self.fixed.tcpa + self.fixed.post_cpa
-            if latest > self.campaign.duration:
-                raise ConfigError("fixed.tcpa", f"tcpa plus post_cpa ({latest:g} s) exceeds "
-                                  f"campaign.duration ({self.campaign.duration:g} s)")
+            self._check_cases("fixed", self.fixed, "the fixed cases make")
         if self.imazu is not None:
-            expected = self.imazu.runs(self.generator)
-            if self.campaign.runs != expected:
-                raise ConfigError("campaign.runs", f"the Imazu suite has {expected} runs "
-                                  f"({len(self.imazu.cases)} cases x "
-                                  f"{len(self.generator.domains)} domains), got "
-                                  f"{self.campaign.runs}")
-            latest = self.imazu.tcpa + self.imazu.post_cpa
-            if latest > self.campaign.duration:
-                raise ConfigError("imazu.tcpa", f"tcpa plus post_cpa ({latest:g} s) exceeds "
-                                  f"campaign.duration ({self.campaign.duration:g} s)")
+            self._check_cases("imazu", self.imazu, "the Imazu suite has")
         latest = self.generator.tcpa[1] + self.generator.post_cpa
         fixed_cases = self.imazu is not None or self.fixed is not None  # their own tcpa
         if not fixed_cases and latest > self.campaign.duration:
@@ -167,9 +149,24 @@ class CampaignSpec(Strict):
                         route_length(self.generator, self.campaign.duration))
         return self
 
+    def _check_cases(self, section: str, cases: FixedConfig | ImazuConfig, what: str) -> None:
+        """The run count and the timing of a set of fixed cases (``[fixed]``, ``[imazu]``)."""
+        expected = cases.runs(self.generator)
+        if self.campaign.runs != expected:
+            raise ConfigError("campaign.runs", f"{what} {expected} runs ({len(cases.cases)} "
+                              f"cases x {len(self.generator.domains)} domains), got "
+                              f"{self.campaign.runs}")
+        latest = cases.tcpa + cases.post_cpa
+        if latest > self.campaign.duration:
+            raise ConfigError(f"{section}.tcpa", f"tcpa plus post_cpa ({latest:g} s) exceeds "
+                              f"campaign.duration ({self.campaign.duration:g} s)")
+
     def digest(self) -> str:
         """Hash of the whole specification (16 hex digits)."""
-        payload = json.dumps(self.model_dump(mode="json"), sort_keys=True)
+        data = self.model_dump(mode="json")
+        if data.get("fixed") is None:  # campaigns without [fixed] keep their digests
+            data.pop("fixed", None)
+        payload = json.dumps(data, sort_keys=True)
         return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
     def generate(self, start: int = 0, runs: int | None = None) -> list[GeneratedScenario]:
