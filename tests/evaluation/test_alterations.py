@@ -105,3 +105,16 @@ def test_only_head_on_and_give_way_ships_near_the_track_are_engaged() -> None:
     assert out["engaged_targets"] == 1
     assert out["targets"][1]["held"] is None
     assert out["targets"][1]["alterations"] == 0  # never labelled
+
+
+def test_a_return_after_a_parallel_track_is_an_episode_of_its_own() -> None:
+    # eased and back on the route's course on a parallel track 700 m off, then back
+    # towards the route at 20 deg to port, then on the route's course again
+    x = own_states([(0, 0), (300, 0), (330, 30), (500, 30), (520, 15), (650, 15), (680, 0),
+                    (900, 0), (920, -20), (1100, -20), (1120, 0), (1500, 0)])
+    out = seamanship_metrics(record(x, [head_on()], HEAD_ON))
+    assert out["alterations"] == 1
+    episodes = out["alteration_episodes"]
+    assert [e["kind"] for e in episodes] == ["alteration", "return", "return"]
+    assert episodes[1]["end_s"] < episodes[2]["start_s"] == pytest.approx(900.0, abs=2.0)
+    assert episodes[2]["side"] == "port"

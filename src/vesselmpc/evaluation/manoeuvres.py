@@ -52,9 +52,9 @@ Definitions, on the deviation resampled to 1 s:
   threshold has come since) or starting after it and before the target's CPA (0 when
   the target was never labelled).
 - *episodes* (for the heading plot): an ``alteration`` episode from an alteration's
-  start to the next change of level; a ``return`` episode from the first easing or
-  return after an alteration to the next level within the threshold (back on the
-  route's course) or the next alteration.
+  start to the next change of level; a ``return`` episode from an easing or return to
+  the next level within the threshold (back on the route's course) or the next
+  alteration (consecutive easings and returns are one episode).
 """
 
 from __future__ import annotations
@@ -277,7 +277,7 @@ def episodes(changes: list[Change], end: float) -> list[dict[str, Any]]:
             out.append({"kind": "alteration", "start_s": c.t, "end_s": stop, "side": side,
                         "size_deg": math.degrees(abs(c.value))})
         elif c.kind in ("easing", "return"):
-            if out and out[-1]["kind"] == "return":
+            if k > 0 and changes[k - 1].kind in ("easing", "return"):
                 out[-1]["end_s"] = stop
             else:
                 out.append({"kind": "return", "start_s": c.t, "end_s": stop, "side": side,
