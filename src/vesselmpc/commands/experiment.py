@@ -11,7 +11,8 @@ with ``--json`` stdout is exactly one JSON document (runs and acceptance checks)
 table goes to stderr.
 
 ``vesselmpc experiment seamanship [--json] [--workers N] [--set NAME,...] [--limit N]
-[--out DIR]`` runs issue 27's acceptance (:mod:`vesselmpc.experiments.seamanship`):
+[--retry-failed] [--out DIR]`` runs issue 27's acceptance
+(:mod:`vesselmpc.experiments.seamanship`):
 the shipped campaigns of each chosen set through the campaign runner, resumed in
 ``OUT/<campaign>`` (so a second call runs only what is missing), and the
 ``multi_target`` scenario; it prints each acceptance line with PASS/FAIL. With
@@ -137,7 +138,8 @@ def _run_seamanship(args: argparse.Namespace) -> int:
             # the shipped file, whatever the working directory holds under that name
             spec = load_campaign_spec(campaign_dir() / f"{name}.toml")
             outcome = run_campaign(spec, out / name, workers=args.workers,
-                                   resume=True, limit=args.limit, progress=not args.json,
+                                   resume=True, retry_failed=args.retry_failed,
+                                   limit=args.limit, progress=not args.json,
                                    plots=False)
             tables[name] = study.CampaignTables(results.read_runs(outcome.out_dir),
                                                 results.read_targets(outcome.out_dir),
@@ -229,6 +231,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     sea.add_argument("--limit", type=int, default=None,
                      help="execute at most N pending runs of each campaign (the figures "
                           "cover the runs finished so far)")
+    sea.add_argument("--retry-failed", action="store_true",
+                     help="run the campaigns' failed runs again")
     sea.add_argument("--out", type=Path, default=Path("results") / "seamanship",
                      help="results directory, one subdirectory per campaign (default "
                           "results/seamanship)")
