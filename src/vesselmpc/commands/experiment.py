@@ -123,7 +123,7 @@ def _run_seamanship(args: argparse.Namespace) -> int:
     from vesselmpc.json_output import dumps
     from vesselmpc.paths import campaign_dir
 
-    sets: list[str] = args.sets or list(study.SETS)
+    sets: list[str] = list(dict.fromkeys(args.sets or study.SETS))
     out: Path = args.out
     tables: dict[str, study.CampaignTables] = {}
     campaigns: dict[str, dict[str, object]] = {}
@@ -222,9 +222,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                     "scenario, and prints every acceptance figure against its threshold.")
     add_json_flag(sea, "the acceptance lines and the campaigns (the text goes to stderr)")
     sea.add_argument("--set", dest="sets", type=_names(tuple(seamanship.SETS)), default=None,
-                     metavar="NAME[,NAME...]",
-                     help=f"acceptance sets, comma-separated, from {','.join(seamanship.SETS)} "
-                          "(default: all)")
+                     action="extend", metavar="NAME[,NAME...]",
+                     help=f"acceptance sets, comma-separated or repeated, from "
+                          f"{','.join(seamanship.SETS)} (default: all)")
     sea.add_argument("--workers", type=int, default=None,
                      help="worker processes per campaign (default: CPU count; 0: in this "
                           "process)")
