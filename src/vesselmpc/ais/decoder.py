@@ -15,7 +15,9 @@ every non-blank line lands in exactly one bucket:
 
 Multi-sentence messages are assembled per (talker and type, channel, sequence id,
 fragment count), fragments in order, as NMEA 0183 requires. A decoded message of a
-type not used here (4, 21, ...) is counted as decoded and yields no report.
+type not used here (4, 21, ...) is counted as decoded and yields no report. Route
+information (IMO SN.1/Circ.289: type 8 DAC 1 FI 27, type 6 DAC 1 FI 28) with a UTC
+receiver time is kept on :attr:`AisDecoder.routes` (:mod:`vesselmpc.ais.route_info`).
 """
 
 from __future__ import annotations
@@ -33,6 +35,12 @@ from vesselmpc.ais.reports import (
     Report,
     reports_from_message,
     utc_second_of,
+)
+from vesselmpc.ais.route_info import (
+    RouteIntent,
+    RouteMessageError,
+    is_route_message,
+    route_from_message,
 )
 
 _SENTENCE = re.compile(r"^[!$][A-Z0-9]{2}[A-Z]{3},.*\*[0-9A-Fa-f]{2}$")
@@ -84,6 +92,16 @@ class AisDecoder:
         self.counts = AisCounts()
         self._pending: dict[tuple[str, str, int, int], _Pending] = {}
         self._clock = MinuteClock()
+        self.routes: list[tuple[float, RouteIntent]] = []
+        """Route-information messages decoded so far, ``(received UTC s, route)``, in
+        order of arrival (a reader takes them off: :meth:`take_routes`)."""
+        self.bad_routes = 0
+        """Route-information messages whose fields are out of range (not kept)."""
+
+    def take_routes(self) -> list[tuple[float, RouteIntent]]:
+        """The route messages decoded since the last call."""
+        out, self.routes = self.routes, []
+        return out
 
     def feed(self, line: str | bytes, received: float | None = None) -> list[Report]:
         """Reports from one line; ``received`` is its arrival time (s), if known.
@@ -202,6 +220,12 @@ class AisDecoder:
         self.counts.decoded += 1
         self.counts.decoded_lines += nlines
         utc_clock = received is not None
+        if received is not None and is_route_message(msg):
+            try:
+                self.routes.append((float(received), route_from_message(msg, received)))
+            except RouteMessageError:
+                self.bad_routes += 1
+            return []
         if received is None:
             received = self._clock.observe(utc_second_of(msg))
         try:

@@ -215,6 +215,13 @@ class AisLink:
             heapq.heappush(self._queue, _InFlight(made + delay, self._order, sentence))
             self._order += 1
 
+    def transmit(self, t: float, sentences: list[str]) -> None:
+        """Send one more message made at ``t`` (s), e.g. route information
+        (:mod:`vesselmpc.ais.route_info`): it travels with the reports' latency and
+        loss, and what arrives is decoded by the same receiver (a route lands on
+        ``feed.decoder.routes``) when :meth:`heard` delivers it."""
+        self._send(t, sentences)
+
     def _report(self, i: int, t: float) -> None:
         ship = self.ships[i]
         row = np.asarray(ship.kinematics(t), dtype=float)

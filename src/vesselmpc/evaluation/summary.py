@@ -8,6 +8,7 @@ import numpy as np
 
 from vesselmpc.evaluation.encounter import encounter_metrics
 from vesselmpc.evaluation.grounding import grounding_summary
+from vesselmpc.evaluation.intent import intent_summary, target_mismatch
 from vesselmpc.evaluation.tracking import tracking_metrics
 from vesselmpc.sim.recording import SimulationRecord
 
@@ -21,6 +22,11 @@ def run_summary(record: SimulationRecord) -> dict[str, Any]:
     summary.update(record.chart)
     if record.ais is not None:
         summary["ais"] = {**record.ais, **_track_ages(record)}
+    intent = intent_summary(record)
+    if intent is not None:
+        summary["intent"] = intent
+        for entry in summary.get("targets", []):
+            entry["intent_mismatch"] = target_mismatch(record, entry["id"])
     published = {k: v for k, v in record.scenario.get("published", {}).items()
                  if v not in (None, "")}
     if published:

@@ -35,6 +35,7 @@ from vesselmpc.planning.geometry_memo import GeometryMemo
 from vesselmpc.planning.labels import Label, engaged_targets, update_labels
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction, ReturnMemo, select
 from vesselmpc.planning.prediction import simulate
+from vesselmpc.planning.received_routes import ReceivedRoutes
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
@@ -117,6 +118,9 @@ class ScenarioPlanner:
         self._floors = StandOnFloors(route, self.route_speed, self.domains, self._labels,
                                      self.settings)
         self.decisions: list[Decision] = []
+        self.received: ReceivedRoutes | None = None
+        """The routes the targets broadcast (``[intent]``): a target with a trusted
+        route is predicted along it (:mod:`vesselmpc.planning.received_routes`)."""
 
     # -- public -----------------------------------------------------------------------
     def history(self) -> dict[str, list[tuple[float, str]]]:
@@ -172,6 +176,8 @@ class ScenarioPlanner:
         # every target's prediction, and the further hypotheses of a turning one (the
         # worst is scored: costs.worst_case)
         scen = self._motion.scenarios(rows, t_rel)
+        if self.received is not None:  # a broadcast route replaces the motion's
+            scen = self.received.predict(t, [tg.id for tg in self.targets], rows, t_rel, scen)
         hold = float(self.route.path_course(np.array([start.north, start.east])))
         release = self.domains.mean_contact() + s.pass_margin
 

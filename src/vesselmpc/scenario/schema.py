@@ -23,6 +23,7 @@ from pydantic import Field, model_validator
 from vesselmpc.charts.schema import ChartConfig
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.models.library import vessel_names
+from vesselmpc.planning.received_routes import IntentSettings
 from vesselmpc.scenario.collision import CollisionConfig
 from vesselmpc.scenario.controller import ControllerConfig
 from vesselmpc.scenario.environment import EnvironmentConfig
@@ -92,6 +93,7 @@ class Scenario(Strict):
     chart: ChartConfig | None = None
     targets: list[TargetConfig] = []
     target_link: TargetLinkConfig | None = None
+    intent: IntentSettings | None = None
     sensors: Sensors = Sensors()
     published: Published = Published()
 
@@ -107,6 +109,28 @@ class Scenario(Strict):
             return self.origin.frame()
         link = self.target_link or TargetLinkConfig()
         return LocalFrame(link.origin_lat_deg, link.origin_lon_deg)
+
+    def _intent_consistency(self) -> None:
+        """``[intent]`` and the targets' ``intent`` keys (docs/intent.md)."""
+        exchange = self.intent is not None and self.intent.exchange
+        planned = (self.collision is not None and self.collision.enabled
+                   and self.collision.mode == "planned")
+        for i, t in enumerate(self.targets):
+            if t.planner and not planned:
+                raise ValueError(f"targets.{i}.planner: the target runs the COLREGs "
+                                 "planner of [collision]; it needs collision.mode = 'planned'")
+        for i, t in enumerate(self.targets):
+            if t.intent is None:
+                continue
+            if t.controller != "nmpc":
+                raise ValueError(f"targets.{i}.intent: only a target that runs vesselmpc "
+                                 "(controller = 'nmpc') broadcasts its route")
+            if not exchange:
+                raise ValueError(f"targets.{i}.intent: needs [intent] with exchange = true")
+        if exchange and (self.collision is None or not self.collision.enabled
+                         or self.collision.mode != "planned"):
+            raise ValueError("intent.exchange: the received routes are used by the COLREGs "
+                             "planner; it needs an enabled [collision] with mode = 'planned'")
 
     @model_validator(mode="after")
     def _consistency(self) -> Scenario:
@@ -136,6 +160,7 @@ class Scenario(Strict):
                                                               self.origin.lon_deg):
             raise ValueError("target_link.origin_lat_deg: the scenario has an [origin]; "
                              "leave the link's origin out (it codes around [origin])")
+        self._intent_consistency()
         ids = [t.id for t in self.targets]
         if len(ids) != len(set(ids)):
             raise ValueError(f"targets: ids must be unique, got {ids}")

@@ -48,7 +48,13 @@ class TargetConfig(Strict):
     course and speed changes of a scripted constant-velocity target that it does not
     announce (the controller sees them only in the reports that follow). ``ais_class``
     ("A" or "B") is its AIS station class under ``[target_link]`` (default: the
-    link's ``station_class``).
+    link's ``station_class``). ``intent`` (with ``[intent]``, for a target with
+    ``controller = "nmpc"``; default "honest"): "honest" broadcasts its planned route,
+    "liar" broadcasts a turn to starboard (``intent.liar_turn_deg``) and sails its own
+    plan, "silent" broadcasts nothing (docs/intent.md). ``planner = true`` (with
+    ``controller = "nmpc"``, ``avoid = true`` and ``collision.mode = "planned"``): the
+    target runs the whole vesselmpc controller, the COLREGs planner above its NMPC, as
+    the own ship does (it sees the own ship as its one target).
     """
 
     id: str
@@ -69,6 +75,8 @@ class TargetConfig(Strict):
     avoid: bool = False
     manoeuvres: list[ManoeuvreConfig] = []
     ais_class: Literal["A", "B"] | None = None
+    intent: Literal["honest", "liar", "silent"] | None = None
+    planner: bool = False
 
     @model_validator(mode="after")
     def _motion(self) -> TargetConfig:
@@ -78,6 +86,9 @@ class TargetConfig(Strict):
         times = [m.t_s for m in self.manoeuvres]
         if times != sorted(times):
             raise ValueError("manoeuvres: give them in order of t_s")
+        if self.planner and (self.controller != "nmpc" or not self.avoid):
+            raise ValueError("planner: only for a target with controller = 'nmpc' and "
+                             "avoid = true")
         if self.controller == "nmpc" and self.speed <= 0:
             raise ValueError("a target with controller = 'nmpc' needs speed > 0")
         scripted = [self.north, self.east, self.course_deg]

@@ -8,7 +8,7 @@ them: vessels, plant, environment, reference, observer, controllers and planners
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -55,7 +55,7 @@ from vesselmpc.scenario.environment import (
 )
 from vesselmpc.scenario.ships import ActuatorConfig, VirtualVesselReference
 from vesselmpc.scenario.vessels import input_limits, own_vessel, resolve_vessel
-from vesselmpc.sim.controlled_target import ControlledTarget
+from vesselmpc.sim.controlled_target import ControlledTarget, TargetController
 from vesselmpc.sim.plant import ModelPlant, Simulator
 from vesselmpc.targets.motion import Manoeuvre, TargetShip, target_from_course
 
@@ -231,8 +231,9 @@ def build_avoidance(scenario: schema.Scenario, description: OcpDescription,
 
 
 def _controlled_target(scenario: schema.Scenario, i: int, spec: VesselSpec,
-                       backend: str) -> ControlledTarget:
-    """A target with its own NMPC (and collision avoidance of the own ship)."""
+                       backend: str, ship: TargetController | None = None) -> ControlledTarget:
+    """A target with its own NMPC (and collision avoidance of the own ship), or with
+    ``ship`` as its controller (a whole vesselmpc controller: ``targets.N.planner``)."""
     cfg = scenario.targets[i]
     horizon = scenario.controller.horizon
     if cfg.waypoints is not None:
@@ -260,20 +261,26 @@ def _controlled_target(scenario: schema.Scenario, i: int, spec: VesselSpec,
     x0 = [float(start[0]), float(start[1]), course, cfg.speed, 0.0, 0.0]
     simulator = Simulator(ModelPlant(VesselModel(spec)), Environment(), Actuator(spec.limits),
                           x0, dt=scenario.plant.dt)
+    controller = ship if ship is not None else build_controller(
+        scenario, description, backend, reference, None, avoidance)
     return ControlledTarget(cfg.id, cfg.length or spec.geometry.length,
-                            cfg.beam or spec.geometry.beam, domain,
-                            build_controller(scenario, description, backend, reference, None,
-                                             avoidance), simulator)
+                            cfg.beam or spec.geometry.beam, domain, controller, simulator)
 
 
-def build_targets(scenario: schema.Scenario,
-                  backend: str = DEFAULT_BACKEND) -> list[TargetShip | ControlledTarget]:
-    """The scenario's targets: scripted ships, or ships with their own NMPC."""
+def build_targets(scenario: schema.Scenario, backend: str = DEFAULT_BACKEND,
+                  planned: Callable[[int], TargetController] | None = None
+                  ) -> list[TargetShip | ControlledTarget]:
+    """The scenario's targets: scripted ships, or ships with their own NMPC (with
+    ``targets.N.planner``, the controller ``planned(N)``: :mod:`vesselmpc.sim.planned_target`)."""
     targets: list[TargetShip | ControlledTarget] = []
     for i, cfg in enumerate(scenario.targets):
         spec = resolve_vessel(scenario, cfg.vessel)
         if cfg.controller == "nmpc":
-            targets.append(_controlled_target(scenario, i, spec, backend))
+            if cfg.planner and planned is None:
+                raise ConfigError(f"targets.{i}.planner", "a target with the whole "
+                                  "controller is built by vesselmpc.sim.planned_target")
+            ship = planned(i) if cfg.planner and planned is not None else None
+            targets.append(_controlled_target(scenario, i, spec, backend, ship))
             continue
         domain = target_domain(scenario, i)
         if cfg.waypoints is not None:

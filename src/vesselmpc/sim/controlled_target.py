@@ -8,17 +8,36 @@ sees the own ship exactly as the own ship sees it: position and velocity now.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from vesselmpc.colav.domains import Domain
 from vesselmpc.colav.track import TargetTrack
-from vesselmpc.control.controller import NMPCController
+from vesselmpc.control.ocp import OcpDescription
+from vesselmpc.control.result import ControlStep
 from vesselmpc.conventions import FloatArray, StateIndex, velocity_ned
 from vesselmpc.sim.plant import Simulator
 from vesselmpc.targets.motion import KinematicsColumn, kinematics_track
+
+
+class TargetController(Protocol):
+    """What drives a controlled target: an NMPC
+    (:class:`~vesselmpc.control.controller.NMPCController`) or a whole vesselmpc
+    controller (:class:`~vesselmpc.sim.planned_target.PlannedShip`); ``planner`` is
+    None when it does not avoid the own ship."""
+
+    @property
+    def planner(self) -> object | None: ...
+
+    @property
+    def description(self) -> OcpDescription: ...
+
+    def step(self, t: float, x: FloatArray,
+             targets: Sequence[TargetTrack] = ()) -> ControlStep: ...
 
 
 def state_row(x: FloatArray) -> FloatArray:
@@ -40,10 +59,12 @@ class ControlledTarget:
     length: float
     beam: float
     domain: Domain | None
-    controller: NMPCController
+    controller: TargetController
     simulator: Simulator
     _t: list[float] = field(init=False, repr=False)
     _rows: list[FloatArray] = field(init=False, repr=False)
+    last_step: ControlStep | None = field(init=False, default=None, repr=False)
+    """The NMPC's last step (its predicted trajectory: :meth:`planned_track`)."""
 
     def __post_init__(self) -> None:
         self._t = [self.simulator.t]
@@ -54,10 +75,22 @@ class ControlledTarget:
         x = self.simulator.state.copy()
         seen = (own_ship,) if self.controller.planner is not None else ()
         step = self.controller.step(t, x, targets=seen)
+        self.last_step = step
         segment = self.simulator.advance(step.tau, duration)
         for tk, xk in zip(segment.t[1:], segment.x[1:], strict=True):
             self._t.append(float(tk))
             self._rows.append(state_row(xk))
+
+    def planned_track(self) -> tuple[FloatArray, FloatArray] | None:
+        """The NMPC's last predicted trajectory: stage times (s) and north/east
+        ``(N+1, 2)`` (m); None before the first step (what the target broadcasts with
+        ``[intent]``)."""
+        if self.last_step is None:
+            return None
+        stages = np.asarray(self.last_step.solution.X)[:, :2]
+        ts = self.controller.description.horizon.sample_time
+        times = self.last_step.t + ts * np.arange(stages.shape[0], dtype=float)
+        return np.asarray(times, dtype=float), stages.copy()
 
     def kinematics(self, t: ArrayLike) -> FloatArray:
         """Rows ``[north, east, v_north, v_east, heading]`` at times ``t`` (logged track,

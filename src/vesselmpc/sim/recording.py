@@ -146,6 +146,9 @@ class SimulationRecord:
         default_factory=lambda: np.zeros((0, 0), dtype=np.int64))
     ais: dict[str, int] | None = None
     """The AIS link's counts (:meth:`vesselmpc.ais.link.AisLink.summary`), None without."""
+    intent: dict[str, Any] | None = None
+    """The intent exchange (:meth:`vesselmpc.sim.intent.IntentExchange.record`), None
+    without ``[intent]``."""
     rescued: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     last_resort: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     boxed_in: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))

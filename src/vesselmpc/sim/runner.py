@@ -16,6 +16,7 @@ from vesselmpc.planning.slots import SITUATION_CODES, SITUATION_LABELS
 from vesselmpc.scenario.schema import Scenario
 from vesselmpc.scenario.vessels import own_vessel
 from vesselmpc.sim import build
+from vesselmpc.sim.intent import broadcast_plans, build_exchange
 from vesselmpc.sim.recording import SimulationRecord, TargetInfo, label_codes
 from vesselmpc.sim.ship_controller import Controller
 from vesselmpc.sim.world import Plant
@@ -96,6 +97,10 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
     if traffic is None and avoidance is not None:
         link = build.build_link(scenario, targets)
     inflation = None if scenario.target_link is None else scenario.target_link.inflation()
+    # [intent]: the vesselmpc ships broadcast their plans, the planner uses the targets'
+    exchange = None if traffic is not None else build_exchange(
+        scenario, targets, link if isinstance(link, AisLink) else None,
+        None if planning is None else planning.planner)
     obs_cfg = scenario.controller.observer
     feed_every = max(1, round(obs_cfg.measurement_interval / sim.dt))
     # What the controller and observer get: the measured state (the plant's own, or the
@@ -134,8 +139,12 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
             seen = world.tracks()
         if reporter is not None:  # what ARPA/AIS report, with their errors
             seen = [reporter.report(t, track) for track in seen]
+        if exchange is not None:  # the routes arrived by now, to the planner
+            exchange.receive(t)
         step = ctl.advance(t, measured, seen)  # the planner sees what the NMPC sees
         segment = world.advance(step.tau, ts)
+        if exchange is not None and planning is not None:  # the plans of time t go out
+            broadcast_plans(exchange, t, planning.planner, targets)
         idx = np.arange(feed_every, len(segment.t), feed_every)
         if idx.size == 0 or idx[-1] != len(segment.t) - 1:
             idx = np.append(idx, len(segment.t) - 1)
@@ -243,6 +252,7 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
         situation_history=history,
         safety_distance=0.0 if scenario.collision is None else scenario.collision.safety_distance,
         ais=None if link is None else link.summary(),
+        intent=None if exchange is None else exchange.record(),
         planner={} if planning is None else _planner_log(planning.planner),
         chart={} if charted is None else {"obstacle_escape_steps": charted.escape_steps,
                                           "obstacle_escape_stages": charted.escape_stages},

@@ -19,6 +19,7 @@ from vesselmpc.models.parameters import VesselSpec
 from vesselmpc.scenario.schema import Scenario
 from vesselmpc.sim import build
 from vesselmpc.sim.controlled_target import ControlledTarget
+from vesselmpc.sim.planned_target import world_targets
 from vesselmpc.sim.plant import Segment, Simulator
 from vesselmpc.solver_output import capture_solver_output
 from vesselmpc.targets.motion import TargetShip
@@ -64,7 +65,7 @@ class Plant:
         self.simulator: Simulator = setup.simulator
         self.spec: VesselSpec = setup.spec
         self.targets: Sequence[WorldTarget] = (
-            build.build_targets(scenario, backend or scenario.controller.backend)
+            world_targets(scenario, backend or scenario.controller.backend)
             if targets is None else targets)
         self.sample_time = scenario.controller.horizon.sample_time
         self._avoids = build.domain_shape(scenario) is not None
