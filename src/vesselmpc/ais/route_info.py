@@ -105,6 +105,9 @@ class RouteIntent:
                                     f"{len(self.waypoints)}")
         if not 0 <= self.duration_min <= DURATION_UNDEFINED:
             raise RouteMessageError(f"duration_min: 0 to {DURATION_UNDEFINED}")
+        for lat, lon in self.waypoints:
+            if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0):
+                raise RouteMessageError(f"waypoint ({lat}, {lon}): not a position (deg)")
         if self.start_utc % 60.0:
             raise RouteMessageError("start_utc: a whole minute (the message codes minutes)")
 
@@ -123,11 +126,10 @@ class RouteIntent:
 
 
 def _put(value: int, bits: int, signed: bool = False) -> str:
-    if signed:
-        value &= (1 << bits) - 1
-    if not 0 <= value < (1 << bits):
+    low, high = (-(1 << (bits - 1)), 1 << (bits - 1)) if signed else (0, 1 << bits)
+    if not low <= value < high:
         raise RouteMessageError(f"{value} does not fit {bits} bits")
-    return format(value, f"0{bits}b")
+    return format(value & ((1 << bits) - 1), f"0{bits}b")
 
 
 def _get(bits: str, start: int, width: int, signed: bool = False) -> int:

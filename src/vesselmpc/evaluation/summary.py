@@ -10,6 +10,7 @@ from vesselmpc.evaluation.encounter import encounter_metrics
 from vesselmpc.evaluation.grounding import grounding_summary
 from vesselmpc.evaluation.intent import intent_summary, target_mismatch
 from vesselmpc.evaluation.tracking import tracking_metrics
+from vesselmpc.evaluation.xtd import xtd_summary
 from vesselmpc.sim.recording import SimulationRecord
 
 
@@ -22,6 +23,9 @@ def run_summary(record: SimulationRecord) -> dict[str, Any]:
     summary.update(record.chart)
     if record.ais is not None:
         summary["ais"] = {**record.ais, **_track_ages(record)}
+    xtd = xtd_summary(record)
+    if xtd is not None:
+        summary["rtz_xtd"] = xtd
     intent = intent_summary(record)
     if intent is not None:
         summary["intent"] = intent

@@ -15,6 +15,7 @@ from vesselmpc.errors import ConfigError
 from vesselmpc.scenario.budget import check_run_size
 from vesselmpc.scenario.chart import check_chart
 from vesselmpc.scenario.checks import check_scenario_settings
+from vesselmpc.scenario.rtz_route import expand_rtz
 from vesselmpc.scenario.schema import Scenario
 from vesselmpc.validation import read_toml, validate_model
 
@@ -108,6 +109,8 @@ def validate_with_overrides(data: dict[str, Any], overrides: Iterable[str],
                               f"{exc.field}: {exc.problem}") from None
         key = ".".join(p for p in assignment.split("=", 1)[0].strip().split(".") if p)
         applied.append((key, assignment.strip()))
+    source_path = Path(source)
+    expand_rtz(data, source_path.parent if source_path.is_file() else None)
     try:
         return validate_scenario(data, source=source, first=[key for key, _ in applied])
     except ConfigError as exc:

@@ -147,10 +147,15 @@ class VirtualVesselReference(Strict):
 class WaypointsReference(Strict):
     """Straight legs between ``waypoints`` ([north, east] m; or ``waypoints_deg``,
     [lat, lon] deg, with ``[origin]``) at ``speed`` (m/s, at most the own vessel's top
-    speed: the steady surge speed at ``controller.limits.tau_u_max``)."""
+    speed: the steady surge speed at ``controller.limits.tau_u_max``). ``rtz``: the
+    route from an RTZ file (IEC 61174) instead (:mod:`vesselmpc.scenario.rtz_route`:
+    waypoints, planned speed, and ``xtd_m``, the legs' ``[port, starboard]``
+    cross-track limits in m, filled in from the file; docs/intent.md)."""
 
     type: Literal["waypoints"]
     waypoints: Annotated[list[Vector2], Field(min_length=2)]
     waypoints_deg: Annotated[list[LatLon], Field(min_length=2)] | None = None
     speed: Positive
     start_time: NonNegative = 0.0
+    rtz: str | None = None
+    xtd_m: list[tuple[NonNegative | None, NonNegative | None]] | None = None
