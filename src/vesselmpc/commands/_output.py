@@ -10,9 +10,12 @@ The solvers' C messages never reach standard output (see
 from __future__ import annotations
 
 import argparse
+import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from vesselmpc.errors import VesselMPCError
 from vesselmpc.json_output import dumps
 from vesselmpc.solver_output import LOG_NAME, SolverOutput
 
@@ -35,6 +38,26 @@ def report_files(files: list[Path], as_json: bool) -> None:
     else:
         for f in files:
             print(f)
+
+
+def write_output(make: Callable[[], tuple[Path, dict[str, Any]]], out: str,
+                 as_json: bool) -> int:
+    """Run ``make`` (it writes the file ``out`` and returns its path and the JSON fields
+    beside ``files``) and report it: the path, or the JSON document. A refused input,
+    or a file that cannot be written, is one ``error:`` line and exit 2."""
+    try:
+        path, extra = make()
+    except OSError as exc:
+        print(f"error: --out: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except VesselMPCError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if as_json:
+        emit_json({"files": [str(path)], **extra})
+    else:
+        print(path)
+    return 0
 
 
 def add_results_argument(parser: argparse.ArgumentParser) -> None:

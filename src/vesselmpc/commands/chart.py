@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from vesselmpc.commands._output import add_json_flag, emit_json
+from vesselmpc.commands._output import add_json_flag, emit_json, write_output
 from vesselmpc.errors import ConfigError, VesselMPCError
 
 EXPORT_DIGITS = 9
@@ -118,25 +118,16 @@ def _run_info(args: argparse.Namespace) -> int:
 
 
 def _run_export(args: argparse.Namespace) -> int:
-    from vesselmpc.charts.geojson import chart_to_geojson
+    def make() -> tuple[Path, dict[str, Any]]:
+        from vesselmpc.charts.geojson import chart_to_geojson
 
-    try:
         _, chart, frame = _load(args)
         document = chart_to_geojson(chart, frame, digits=EXPORT_DIGITS)
         out = Path(args.out)
         out.write_text(json.dumps(document), encoding="utf-8")
-    except OSError as exc:
-        print(f"error: --out: cannot write {args.out}: {exc.strerror or exc}",
-              file=sys.stderr)
-        return 2
-    except VesselMPCError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    if args.json:
-        emit_json({"files": [str(out)], "polygons": len(chart.obstacles)})
-    else:
-        print(out)
-    return 0
+        return out, {"polygons": len(chart.obstacles)}
+
+    return write_output(make, args.out, args.json)
 
 
 def _common(parser: argparse.ArgumentParser) -> None:

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from vesselmpc.commands._output import add_json_flag, emit_json
+from vesselmpc.commands._output import add_json_flag, emit_json, write_output
 from vesselmpc.errors import ConfigError, VesselMPCError
 
 
@@ -82,29 +82,21 @@ def planned_route(record: Any, tolerance: float, name: str) -> Any:
 
 
 def _run_write(args: argparse.Namespace) -> int:
-    from vesselmpc.commands._records import load_record
-    from vesselmpc.rtz.route import write_rtz
+    def make() -> tuple[Path, dict[str, Any]]:
+        from vesselmpc.rtz.route import write_rtz
+        from vesselmpc.sim.recording import SimulationRecord
 
-    try:
         if not args.tolerance > 0.0:
             raise ConfigError("--tolerance", f"must be > 0 m, got {args.tolerance!r}")
-        record = load_record(Path(args.run))
-        if record is None:  # the reason is printed
-            return 2
+        try:
+            record = SimulationRecord.load(Path(args.run))
+        except (FileNotFoundError, KeyError, ValueError) as exc:
+            raise ConfigError(args.run, f"cannot read a record of `vesselmpc run --out`: "
+                              f"{exc}") from None
         route = planned_route(record, args.tolerance, record.name)
-        out = write_rtz(route, args.out)
-    except OSError as exc:
-        print(f"error: --out: cannot write {args.out}: {exc.strerror or exc}",
-              file=sys.stderr)
-        return 2
-    except VesselMPCError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    if args.json:
-        emit_json({"files": [str(out)], "waypoints": len(route.waypoints)})
-    else:
-        print(out)
-    return 0
+        return write_rtz(route, args.out), {"waypoints": len(route.waypoints)}
+
+    return write_output(make, args.out, args.json)
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
