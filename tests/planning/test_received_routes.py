@@ -92,6 +92,7 @@ def test_a_target_that_keeps_its_course_against_its_broadcast_turn_is_flagged() 
 def test_a_target_late_on_its_route_is_flagged_by_the_time_tolerance() -> None:
     routes = ReceivedRoutes(IntentSettings(time_tolerance=20.0))
     routes.receive("T1", TURN)
+    routes.check(10.0, ["T1"], _row(0.0, 50.0))  # on its route
     routes.check(50.0, ["T1"], _row(0.0, 100.0))  # on the line, 30 s behind
     assert routes.mismatches["T1"].time_error == pytest.approx(-30.0)
 
@@ -105,3 +106,14 @@ def test_an_honest_target_on_its_route_is_not_flagged_and_a_stale_route_is_dropp
     assert routes.mismatches == {} and "T1" in routes.routes
     routes.check(101.0, ["T1"], _row(*TURN.at(np.array([101.0]))[0]))
     assert "T1" not in routes.routes and routes.mismatches == {}
+
+
+def test_a_route_far_from_its_target_waits_and_does_not_flag_it() -> None:
+    routes = ReceivedRoutes(IntentSettings())
+    routes.receive("T1", TURN)
+    far = _row(1e6, 1e6)  # a target not heard yet is parked far away
+    t_rel = np.array([0.0, 50.0])
+    before = _scen(far, t_rel)
+    scen = routes.predict(0.0, ["T1"], far, t_rel, before)
+    np.testing.assert_array_equal(scen.position, before.position)
+    assert routes.mismatches == {} and "T1" in routes.routes

@@ -16,7 +16,9 @@ target along its received route instead of from its motion
   cross-track distance beyond ``cross_track_tolerance`` m, or a lead or lag beyond
   ``time_tolerance`` s along it, flags the target (:class:`Mismatch`). A flagged target
   is predicted from its motion for the rest of the run and what it broadcasts is no
-  longer used.
+  longer used. A route is used only once its target has been reported on it (within the
+  tolerances): a route from a ship not heard yet, or one far from where the ship is,
+  waits (and cannot flag it).
 
 Only the planner reads a route. The NMPC's hard domain constraints keep the measured
 tracks whatever a target broadcasts, so safety never depends on a broadcast.
@@ -134,6 +136,9 @@ class ReceivedRoutes:
     mismatches: dict[str, Mismatch] = field(default_factory=dict)
     used_steps: dict[str, int] = field(default_factory=dict)
     received: dict[str, int] = field(default_factory=dict)
+    confirmed: set[str] = field(default_factory=set)
+    """The targets seen on their routes once: only their routes are used (a route whose
+    target has not been reported on it, e.g. one not heard yet, waits)."""
 
     def receive(self, target_id: str, route: ReceivedRoute) -> None:
         """A route from ``target_id`` (ignored once the target is flagged)."""
@@ -155,7 +160,9 @@ class ReceivedRoutes:
             if t < route.received or t < route.t[0]:
                 continue
             cross, lead = route_deviation(route, t, rows[k, 0:2])
-            if cross > s.cross_track_tolerance or abs(lead) > s.time_tolerance:
+            if cross <= s.cross_track_tolerance and abs(lead) <= s.time_tolerance:
+                self.confirmed.add(tid)
+            elif tid in self.confirmed:
                 self.mismatches[tid] = Mismatch(t, cross, lead)
                 del self.routes[tid]
 
@@ -171,7 +178,7 @@ class ReceivedRoutes:
         routed = []
         for k, tid in enumerate(ids):
             route = self.routes.get(tid)
-            if route is None:
+            if route is None or tid not in self.confirmed:
                 continue
             position[k] = self._along(route, t, rows[k], t_rel)
             routed.append(k)
