@@ -110,3 +110,26 @@ def test_the_liar_is_flagged_and_both_ships_pass_clear() -> None:
     # after the flag, the stand-on own ship acts for the target that keeps its course
     assert target["first_alteration"] is not None
     assert target["first_alteration"]["side"] == "starboard"
+
+
+@pytest.mark.slow
+@pytest.mark.acados
+def test_two_vesselmpc_ships_agree_the_give_way_acts_and_the_stand_on_holds() -> None:
+    from vesselmpc.evaluation.summary import run_summary
+    from vesselmpc.paths import resolve_scenario
+    from vesselmpc.scenario.loader import load_scenario
+    from vesselmpc.sim.runner import run_scenario
+
+    scenario = load_scenario(resolve_scenario("intent_crossing"), ["scenario.duration=900"])
+    record = run_scenario(scenario)
+    summary = run_summary(record)
+    (target,) = summary["targets"]
+    assert not summary["collision"] and summary["domain_violations"] == 0
+    assert target["intent_mismatch"] is None
+    assert summary["intent"]["targets"]["T1"]["plans_on_route"] > 0
+    assert target["first_alteration"] is None  # the stand-on own ship keeps her course
+    heading = np.degrees(record.x[:, 2])
+    assert np.max(np.abs((heading + 180.0) % 360.0 - 180.0)) < 5.0
+    assert np.min(record.x[:, 3]) > 0.9 * 5.0  # ... and her speed
+    course = np.degrees(np.arctan2(record.targets_fine[0, :, 3], record.targets_fine[0, :, 2]))
+    assert np.max(course) > 90.0 + 20.0  # the give-way target turned to starboard
