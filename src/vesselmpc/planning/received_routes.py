@@ -49,7 +49,7 @@ class IntentSettings(Section, path="intent"):
         period: a plan is broadcast this often, s (and at once when it changes).
         waypoints: waypoints per message (2-16, at equal time steps along the plan).
         change_distance: a new plan that leaves the last broadcast route by more than
-            this is broadcast at once, m.
+            this within ``trust_horizon`` from now is broadcast at once, m.
         trust_horizon: a received route is used this far ahead, s.
         max_age: a route not refreshed for this long is dropped, s.
         cross_track_tolerance: a target further than this off its route is flagged, m.
