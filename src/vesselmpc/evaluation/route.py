@@ -66,18 +66,24 @@ def polyline_distance(points: FloatArray, path: FloatArray) -> FloatArray:
     return _nearest_leg(np.asarray(points, dtype=float), np.asarray(path, dtype=float))[0]
 
 
-def cross_track(record: Any, positions: FloatArray) -> FloatArray:
-    """Signed distance (m) of positions ``(n, 2)`` from the route (see :func:`route_of`):
-    + to starboard of the nearest leg (seen along the route), - to port."""
-    path = route_of(record)[0]
-    pts = np.asarray(positions, dtype=float)
+def signed_leg_offsets(points: FloatArray, path: FloatArray) -> tuple[IntArray, FloatArray]:
+    """Per point ``(n, 2)`` (north/east m): the index of its nearest leg of the polyline
+    ``(m, 2)`` and its signed distance from it (m, + to starboard of the leg seen along
+    the path, - to port)."""
+    pts = np.asarray(points, dtype=float)
     dist, leg = _nearest_leg(pts, path)
     seg = path[leg + 1] - path[leg]
     rel = pts - path[leg]
     # NED, heading clockwise from north: a point to starboard of the leg has a
     # positive cross product leg x offset (north * east' - east * north')
     side = np.sign(seg[:, 0] * rel[:, 1] - seg[:, 1] * rel[:, 0])
-    return np.asarray(np.where(side < 0.0, -dist, dist))
+    return leg, np.asarray(np.where(side < 0.0, -dist, dist))
+
+
+def cross_track(record: Any, positions: FloatArray) -> FloatArray:
+    """Signed distance (m) of positions ``(n, 2)`` from the route (see :func:`route_of`):
+    + to starboard of the nearest leg (seen along the route), - to port."""
+    return signed_leg_offsets(positions, route_of(record)[0])[1]
 
 
 def route_distance(record: Any, positions: FloatArray) -> FloatArray:

@@ -13,24 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from vesselmpc.conventions import FloatArray
+from vesselmpc.evaluation.route import signed_leg_offsets
 from vesselmpc.sim.recording import SimulationRecord
-
-
-def signed_leg_offsets(points: FloatArray, route: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """For each point ``(n, 2)`` (north/east m) its nearest leg of ``route`` ``(m, 2)``
-    and its offset from it (m, + to starboard of the leg's direction)."""
-    a, b = route[:-1], route[1:]
-    d = b - a
-    length2 = np.maximum(np.einsum("ij,ij->i", d, d), 1e-12)
-    rel = points[:, None, :] - a[None, :, :]
-    s = np.clip(np.einsum("nij,ij->ni", rel, d) / length2, 0.0, 1.0)
-    off = rel - s[:, :, None] * d[None, :, :]
-    dist = np.hypot(off[..., 0], off[..., 1])
-    leg = np.argmin(dist, axis=1)
-    rows = np.arange(points.shape[0])
-    side = np.sign(d[leg, 0] * rel[rows, leg, 1] - d[leg, 1] * rel[rows, leg, 0])
-    return leg, side * dist[rows, leg]
 
 
 def xtd_summary(record: SimulationRecord) -> dict[str, Any] | None:

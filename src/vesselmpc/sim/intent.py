@@ -5,7 +5,8 @@ route-information message (type 8, DAC 1, FI 27; :mod:`vesselmpc.ais.route_info`
 the own ship the COLREGs planner's trajectory (with its manoeuvre), a target with
 ``controller = "nmpc"`` its NMPC's predicted trajectory. A plan goes out every
 ``period`` s and at once when it leaves the last broadcast route by more than
-``change_distance`` m within ``trust_horizon`` s from now (what a receiver uses). The sentences travel as the targets' position reports do: over
+``change_distance`` m within ``trust_horizon`` s from now (what a receiver uses).
+The sentences travel as the targets' position reports do: over
 the scenario's AIS link (``[target_link]``: the same latency, loss and receiver), or,
 without one, straight to a receiver of their own. The own ship's planner predicts each
 target from the route it received (:mod:`vesselmpc.planning.received_routes`).
