@@ -19,6 +19,7 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
              release_distance: FloatArray, floors: FloatArray | None = None,
              floor_exempt: BoolArray | None = None,
              pass_astern: BoolArray | None = None,
+             cpa_past: BoolArray | None = None,
              floor_release: FloatArray | None = None) -> Prediction:
     """Simulate every behaviour.
 
@@ -78,6 +79,8 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
     u_clear = np.full(n_b, route_speed)
     astern = (np.zeros(n_k, dtype=bool) if pass_astern is None
               else np.asarray(pass_astern, dtype=bool).reshape(n_k))
+    past = (np.zeros(n_k, dtype=bool) if cpa_past is None
+            else np.asarray(cpa_past, dtype=bool).reshape(n_k))
     fl = np.zeros(0) if floors is None else np.asarray(floors, dtype=float).reshape(-1)
     has_floor = np.isfinite(fl)
     if floor_release is not None and fl.size != n_k:
@@ -105,6 +108,11 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
                 we = ve[None, :] - (route_speed * np.sin(los))[:, None]
                 dot = dn * wn + de * we
                 ok = (dot > 0.0) & (dn * dn + de * de > release2[None, :])
+                if past.any():
+                    # ... and opening on the held course too: the CPA is past
+                    hn = vn[None, :] - (u * np.cos(chi))[:, None]
+                    he = ve[None, :] - (u * np.sin(chi))[:, None]
+                    ok &= (dn * hn + de * he > 0.0) | ~past[None, :]
                 if astern.any():
                     # the straight return's CPA: beyond the release distance, with
                     # own ship astern of the target there

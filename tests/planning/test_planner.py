@@ -25,6 +25,10 @@ U = 5.0
 
 def planner(n: int = 1, hazards: ObstacleField | None = None,
             **settings: float) -> ScenarioPlanner:
+    """A planner that acts as soon as a target is engaged (``latest_action_tcpa``
+    beyond ``action_tcpa``: no standing by; the timing of the first alteration is
+    tested in test_commitment.py)."""
+    settings.setdefault("latest_action_tcpa", 600.0)
     return ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
                            [PlannerTarget(f"T{i + 1}", radius=40.0) for i in range(n)],
                            own_radius=40.0, safety_distance=20.0,
@@ -182,9 +186,13 @@ def test_a_target_engaged_during_a_manoeuvre_is_classified_against_the_route() -
 
 
 def _robust_planner(robust: RobustMargin | None) -> ScenarioPlanner:
+    # the head-on passing distance of the other targets (pass_margin): the robust
+    # margin is what moves this pass inside it
     return ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
                            [PlannerTarget("T1", radius=40.0)], own_radius=40.0,
-                           safety_distance=20.0, robust=robust)
+                           safety_distance=20.0, robust=robust,
+                           settings=PlannerSettings(give_way_pass_margin=150.0,
+                                                    latest_action_tcpa=600.0))
 
 
 def test_an_uncertain_target_gets_the_wider_berth_of_the_robust_margin() -> None:
@@ -433,7 +441,8 @@ def test_the_conflict_of_random_200_run_99_is_decided_once_to_starboard() -> Non
                      [7079.0, 83.0, -6.44, -0.14, course(-6.44, -0.14)]])
     p = ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
                         [PlannerTarget(f"T{i + 1}", semi_major=96.0, semi_minor=13.5)
-                         for i in range(3)], own_axes=(96.0, 13.5))
+                         for i in range(3)], own_axes=(96.0, 13.5),
+                        settings=PlannerSettings(latest_action_tcpa=600.0))
     d = p.plan(0.0, OWN, rows)
     assert d.situations == {"T1": "crossing_give_way", "T2": "head_on", "T3": "head_on"}
     assert d.engaged == ("T1", "T2", "T3")
@@ -460,9 +469,14 @@ def test_the_detour_costs_the_distance_still_off_the_route_at_the_horizons_end()
     assert np.all(held.clear_step > s.steps)  # neither returns
     d = costs.detour(held, s, route)
     off = np.abs(route.cross_track(held.position[:, -1, :])) / 1000.0
+    # the route deviation: the largest distance off the route over the horizon
+    most = np.abs(route.cross_track(held.position.reshape(-1, 2))).reshape(2, -1).max(
+        axis=1) / 1000.0
     assert off[1] > off[0] + 1.0
-    assert d[1] - d[0] == pytest.approx(s.weights.off_route * (off[1] - off[0]))
-    assert d[0] == pytest.approx(s.weights.detour + s.weights.off_route * off[0])
+    w = s.weights
+    assert d[1] - d[0] == pytest.approx(w.off_route * (off[1] - off[0])
+                                        + w.route_deviation * (most[1] - most[0]))
+    assert d[0] == pytest.approx(w.detour + w.off_route * off[0] + w.route_deviation * most[0])
 
 
 def test_with_no_target_engaged_the_return_intercepts_at_clear_intercept() -> None:

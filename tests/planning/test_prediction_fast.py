@@ -95,9 +95,11 @@ def test_fast_prediction_gives_the_reference_numbers(route_name: str) -> None:
                 floors = np.full(n_k, float(rng.uniform(-1.0, 1.0)))
         exempt = rng.random(off.size) < 0.1 if trial % 2 else None
         astern = rng.random(n_k) < 0.5 if n_k else None
+        past = rng.random(n_k) < 0.5 if n_k and trial % 2 else None  # the CPA past
         args = (route, s, case["start"], U, off, fac, nom, float(rng.uniform(-0.3, 0.3)),
                 case["target_position"], case["target_velocity"], case["release_distance"])
-        kw = {"floors": floors, "floor_exempt": exempt, "pass_astern": astern}
+        kw = {"floors": floors, "floor_exempt": exempt, "pass_astern": astern,
+              "cpa_past": past}
         want = reference(*args, **kw)
         _assert_same(simulate(*args, **kw), want)
         # the returns stepped for the nominal behaviour alone, then kept (the
@@ -106,7 +108,7 @@ def test_fast_prediction_gives_the_reference_numbers(route_name: str) -> None:
         if nom.any():
             one = np.flatnonzero(nom)[:1]
             simulate(*args[:4], off[one], fac[one], nom[one], *args[7:], floors=floors,
-                     pass_astern=astern, memo=memo)
+                     pass_astern=astern, cpa_past=past, memo=memo)
         _assert_same(simulate(*args, **kw, memo=memo), want)
         assert not nom.any() or route.n_legs > 1 or memo
         if floors is not None:  # the floors lifting along the prediction

@@ -237,9 +237,15 @@ def test_the_plan_keeps_clear_of_a_turning_target_that_stops_turning() -> None:
     route = Route([[0.0, 0.0], [30000.0, 0.0]])
 
     def make(settings: TargetMotionSettings) -> ScenarioPlanner:
+        # the earlier policy (eased, the give-way passing distance of pass_margin,
+        # acting at once), whose plan made against the turn alone grazes the
+        # straight-on hypothesis: the scenario set is what keeps it clear
         return ScenarioPlanner(route, u, [PlannerTarget("T1", radius=40.0)],
                                own_radius=40.0, safety_distance=20.0,
-                               settings=PlannerSettings(target_motion=settings))
+                               settings=PlannerSettings(target_motion=settings,
+                                                        give_way_pass_margin=150.0,
+                                                        latest_action_tcpa=600.0,
+                                                        manoeuvre="eased"))
 
     def target(t: float) -> np.ndarray:
         r = turning_row(t, -math.radians(0.8), speed=6.0, course0=math.radians(225.0),

@@ -16,7 +16,7 @@ from vesselmpc.conventions import FloatArray, IntArray, wrap_angle
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
 from vesselmpc.planning.geometry_memo import take_rows
-from vesselmpc.planning.labels import Label
+from vesselmpc.planning.labels import Label, pass_margin
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
@@ -26,13 +26,23 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
            rows: FloatArray, start: OwnStart, land: FloatArray, paths: IntArray, *,
            behaviours: Behaviours, labels: list[Label], ids: Sequence[str], current: int,
            since: float, fresh_give_way: bool, near_land: bool, route: Route,
-           settings: PlannerSettings) -> tuple[int, str, float]:
+           settings: PlannerSettings, changed: Sequence[int] = ()) -> tuple[int, str, float]:
     """The behaviour to take, why and its cost (``paths`` ``(B,)``: the same number
     for behaviours of the same path,
     :class:`~vesselmpc.planning.geometry_memo.GeometryMemo`).
 
     ``current``: the behaviour held now, taken at ``since`` s; ``fresh_give_way``: a
-    give-way or head-on target engaged this step; ``near_land``: the plan has a chart.
+    give-way or head-on target engaged this step; ``near_land``: the plan has a chart;
+    ``changed``: the engaged targets whose course or speed has changed beyond the
+    thresholds since the manoeuvre was decided
+    (:func:`~vesselmpc.planning.labels.behaviour_changed`).
+
+    With ``settings.manoeuvre == "committed"`` a manoeuvre, once taken, is held
+    until its own prediction returns to the route (every ship it was made for past
+    and clear), unless it no longer keeps the passing distance
+    (:data:`HOLD_SHORTFALL`), a give-way or head-on ship engaged now finds it on the
+    wrong side, or a ship in ``changed`` has changed its behaviour; a decision made
+    again is never an easing of the one held nor the route, unless a ship changed.
     """
     s = settings
     b = behaviours
@@ -47,13 +57,19 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     # it trusts the stand-on targets)
     _, first, inverse = np.unique(2 * paths + b.nominal, return_index=True,
                                   return_inverse=True)
+    margins = np.array([pass_margin(s, lab.situation) for lab in labels])
     risk = costs.risk(take_rows(geo, first), pred.t, s, trusted,
-                      b.nominal[first])[inverse] + land
+                      b.nominal[first], margins)[inverse] + land
     rules = costs.colregs_penalty(geo, situations, [lab.stand_on_free for lab in labels],
                                   port_side, b.offsets, b.nominal, s)
     dev = costs.deviation(b.offsets, b.factors, b.nominal, s) + costs.detour(pred, s, route)
     trans = costs.transition(b.offsets, b.factors, current, b.nominal, s)
     total = risk + rules + dev + trans
+    committed = s.manoeuvre == "committed"
+    if committed:
+        # no parallel track: the alteration is held until past and clear, not
+        # stepped back to the old heading beside the ships it was made for
+        total[b.parallel_index] = np.inf
     magnitude = np.abs(b.offsets)
     give_way = any(situations[k] in (Situation.CROSSING_GIVE_WAY, Situation.OVERTAKING)
                    and not labels[k].repeat for k in engaged)
@@ -78,6 +94,13 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
             # intentions (rules 15, 17(c))
             small &= ~((b.offsets == 0.0) & (b.factors <= 0.5) & (land == 0.0))
         total = np.where(small, np.inf, total)
+    if committed and any(labels[k].situation is Situation.CROSSING_STAND_ON
+                         and port_side[k] for k in engaged):
+        # rule 17(c): a stand-on ship never turns to port for a vessel on her own
+        # port side, unless every other behaviour is predicted to collide
+        port = b.offsets < 0.0
+        if np.any(~port & np.isfinite(total) & (risk < s.weights.collision)):
+            total = np.where(port, np.inf, total)
     if near_land and (give_way or head_on):
         # near land, with a head-on or give-way target engaged, a turn to port
         # crosses the target's intentions and, in a fairway, leaves the starboard
@@ -96,7 +119,7 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         n = b.nominal_index
         wide = all(geo.min_distance[n, k] >= float(geo.contact[n, k, geo.cpa_index[n, k]])
                    + 2.0 * s.pass_margin for k in engaged)
-        if not (wide and rules[n] == 0.0):
+        if committed or not (wide and rules[n] == 0.0):
             total[n] = np.inf
         if near_land and b.factors[current] < 1.0 and np.isfinite(total[current]):
             # near land a speed reduction (the action when the chart blocks the
@@ -113,11 +136,18 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
             faster = b.factors > b.factors[current]
             total = np.where(faster & ~clear, np.inf, total)
     best = int(np.argmin(total))
-    held = (current != b.nominal_index and t - since < s.hold_time
-            and not wrong_side and np.isfinite(total[current])
-            and risk[current] < s.weights.collision)
-    if held:
-        best = current
+    note = ""
+    if committed:
+        best, held, note = _committed(best, total, risk, pred, current, wrong_side,
+                                      [ids[k] for k in changed], b, s)
+        if current == b.nominal_index and best != current and not near_land:
+            best, note = _stand_by(best, geo, pred, engaged, situations, margins, b, s)
+    else:
+        held = (current != b.nominal_index and t - since < s.hold_time
+                and not wrong_side and np.isfinite(total[current])
+                and risk[current] < s.weights.collision)
+        if held:
+            best = current
     names = ", ".join(f"{ids[k]} {situations[k].value}" for k in engaged)
     nominal_pass = float(np.min(geo.min_distance[b.nominal_index, engaged]))
     chosen_pass = float(np.min(geo.min_distance[best, engaged]))
@@ -131,8 +161,75 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         if b.factors[best] < 1.0:
             what += f", speed x{b.factors[best]:.2f}"
     reason = (f"{names}: {what} (planned pass {chosen_pass:.0f} m; on the route "
-              f"{nominal_pass:.0f} m){' [held]' if held else ''}")
+              f"{nominal_pass:.0f} m){' [held]' if held else ''}{note}")
     return best, reason, float(total[best])
+
+
+STAND_BY_EXCESS = 1.15
+"""The alteration for head-on and give-way ships waits while the one chosen, started
+now, would pass every one of them more than this many times the passing distance
+(and each pass is more than ``latest_action_tcpa`` away)."""
+
+
+def _stand_by(best: int, geo: costs.Geometry, pred: Prediction, engaged: list[int],
+              situations: list[Situation], margins: FloatArray, b: Behaviours,
+              s: PlannerSettings) -> tuple[int, str]:
+    """The first alteration, or the route kept while it may wait
+    (:data:`STAND_BY_EXCESS`): the least readily apparent alteration started early
+    passes a head-on or crossing ship far wider than needed, and, held until she is
+    past and clear, leads far from the route (no bigger than needed)."""
+    n = b.nominal_index
+    if not engaged or any(situations[k] not in (Situation.HEAD_ON,
+                                                Situation.CROSSING_GIVE_WAY)
+                          for k in engaged):
+        return best, ""
+    contact = np.take_along_axis(geo.contact, geo.cpa_index[..., None], axis=2)[..., 0]
+    wanted = contact[best, engaged] + margins[engaged]
+    wide = geo.min_distance[best, engaged] > STAND_BY_EXCESS * wanted
+    later = pred.t[geo.cpa_index[n, engaged]] > s.latest_action_tcpa
+    if bool(np.all(wide & later)):
+        return n, (f" (stand by: the alteration now would pass "
+                   f"{float(np.min(geo.min_distance[best, engaged])):.0f} m, "
+                   f"{float(np.max(wanted)):.0f} m are kept)")
+    return best, ""
+
+
+HOLD_SHORTFALL = 0.5
+"""A committed manoeuvre is decided again once its predicted pass of a ship falls
+short of the preferred passing distance by more than this share of ``pass_margin``
+(its risk above ``HOLD_SHORTFALL**2`` times ``weights.clearance``)."""
+
+
+def _committed(best: int, total: FloatArray, risk: FloatArray, pred: Prediction,
+               current: int, wrong_side: bool, changed: list[str], b: Behaviours,
+               s: PlannerSettings) -> tuple[int, bool, str]:
+    """The choice under ``manoeuvre = "committed"`` (see :func:`choose`): the
+    behaviour, whether it is the one held, and a note for the reason."""
+    n = b.nominal_index
+    if current == n:
+        return best, False, ""
+    if pred.clear_step[current] == 0 and np.isfinite(total[n]) \
+            and risk[n] < s.weights.clearance:
+        # the held manoeuvre's own prediction returns now: every ship it was
+        # made for is past and clear (rule 8(d))
+        return n, False, " (past and clear: return to the route)"
+    keeps = (np.isfinite(total[current]) and not wrong_side
+             and risk[current] <= HOLD_SHORTFALL ** 2 * s.weights.clearance)
+    if keeps and not changed:
+        return current, True, ""
+    if changed:
+        return best, False, f" (decided again: {', '.join(changed)} changed course or speed)"
+    # decided again for the same ships: never an easing of the alteration held,
+    # never back to the route before they are past and clear
+    now, f_now = b.offsets[current], b.factors[current]
+    easing = ((np.abs(b.offsets) < abs(now)) & (b.offsets * now >= 0.0)
+              & (b.factors >= f_now)) | b.nominal
+    narrowed = np.where(easing, np.inf, total)
+    if np.isfinite(narrowed).any():
+        best = int(np.argmin(narrowed))
+    why = "a give-way ship on the other side" if wrong_side else \
+        "the held alteration no longer keeps the passing distance"
+    return best, False, f" (decided again: {why})"
 
 
 def choose_idle(land: FloatArray, *, behaviours: Behaviours, current: int,

@@ -126,15 +126,20 @@ def worst_case(geo: Geometry, owner: NDArray[np.int64], n_targets: int) -> Geome
 
 
 def risk(geo: Geometry, t: FloatArray, settings: PlannerSettings,
-         trusted: BoolArray | None = None, nominal: BoolArray | None = None) -> FloatArray:
+         trusted: BoolArray | None = None, nominal: BoolArray | None = None,
+         margins: FloatArray | None = None) -> FloatArray:
     """Max over targets and time of the discounted domain risk, ``(B,)``.
 
     ``trusted`` (K,) marks stand-on targets whose give-way ship still has room (rule
     17(a)(i)): keeping course and speed (the ``nominal`` behaviour) carries no risk
-    from them; every other behaviour is judged against them as usual.
+    from them; every other behaviour is judged against them as usual. ``margins``
+    (K,): the margin kept from each target beyond the contact distance, m (default
+    ``pass_margin`` for all; :func:`~vesselmpc.planning.labels.pass_margin`).
     """
     w = settings.weights
-    margin = max(settings.pass_margin, 1.0)
+    margin: FloatArray | float = max(settings.pass_margin, 1.0)
+    if margins is not None and geo.distance.shape[1] == len(margins):
+        margin = np.maximum(np.asarray(margins, dtype=float), 1.0)[None, :, None]
     discount = np.where(t <= settings.action_tcpa, 1.0,
                         (settings.action_tcpa / np.maximum(t, 1e-9)) ** 2)
     shortfall = np.clip((geo.contact + margin - geo.distance) / margin, 0.0, 1.0)
@@ -205,7 +210,9 @@ def deviation(offsets: FloatArray, factors: FloatArray, nominal: BoolArray,
 
 def detour(pred: Prediction, settings: PlannerSettings, route: Route) -> FloatArray:
     """Fraction of the horizon before the return to the route, weighted, plus the
-    distance still off the route at the horizon's end, ``(B,)``.
+    distance still off the route at the horizon's end and the largest distance off
+    it over the horizon (the route deviation, ``weights.route_deviation`` per km),
+    ``(B,)``.
 
     The fraction saturates at 1 for a behaviour that never returns; the distance
     left does not: holding an alteration beside a ship that never draws clear (same
@@ -216,7 +223,12 @@ def detour(pred: Prediction, settings: PlannerSettings, route: Route) -> FloatAr
     steps = max(pred.t.size - 1, 1)
     fraction = np.minimum(pred.clear_step, steps) / steps
     left = np.abs(route.cross_track(pred.position[:, -1, :]))
-    return np.asarray(w.detour * fraction + w.off_route * left / 1000.0, dtype=float)
+    out = w.detour * fraction + w.off_route * left / 1000.0
+    if w.route_deviation > 0.0:
+        n_b, n_t = pred.position.shape[:2]
+        off = np.abs(route.cross_track(pred.position.reshape(-1, 2))).reshape(n_b, n_t)
+        out = out + w.route_deviation * off.max(axis=1) / 1000.0
+    return np.asarray(out, dtype=float)
 
 
 def transition(offsets: FloatArray, factors: FloatArray, current: int | None,

@@ -20,6 +20,8 @@ from vesselmpc.planning.settings import PlannerSettings
 
 # rad: own course within this of the route's course is on it (for the labels' reference)
 _ON_COURSE = math.radians(5.0)
+# m/s: below this a target's course over ground is not a course
+_MOVING = 0.5
 
 
 @dataclass
@@ -32,6 +34,9 @@ class Label:
     # rule 13(d): re-engaged after an overtaking label, which it keeps; own ship has
     # already made its readily apparent alteration for it
     repeat: bool = False
+    # the target's course over ground (rad) and speed (m/s) when labelled: a give-way
+    # ship that has kept both has not acted (rule 17(a)(ii))
+    seen: tuple[float, float] | None = None
     history: list[tuple[float, str]] = field(default_factory=list)
 
 
@@ -40,19 +45,52 @@ def engaged_targets(labels: list[Label]) -> list[int]:
     return [i for i, lab in enumerate(labels) if lab.situation is not Situation.SAFE]
 
 
+def motion(row: FloatArray) -> tuple[float, float]:
+    """A target row's course over ground (rad; its heading when nearly stopped) and
+    speed (m/s)."""
+    speed = float(np.hypot(row[2], row[3]))
+    course = float(math.atan2(row[3], row[2])) if speed > _MOVING else float(row[4])
+    return course, speed
+
+
+def behaviour_changed(row: FloatArray, seen: tuple[float, float] | None,
+                      settings: PlannerSettings) -> bool:
+    """The target of ``row`` has changed course by more than ``change_course`` or
+    speed by more than ``change_speed`` since it had the motion ``seen`` (course rad,
+    speed m/s; None: not seen, no change)."""
+    if seen is None:
+        return False
+    course, speed = motion(row)
+    turned = abs(wrap_angle(course - seen[0])) > settings.change_course \
+        and min(speed, seen[1]) > _MOVING
+    return bool(turned or abs(speed - seen[1]) > settings.change_speed)
+
+
+def pass_margin(settings: PlannerSettings, situation: Situation) -> float:
+    """The margin beyond the domains' contact distance the planner keeps from a target
+    in ``situation``, m: ``give_way_pass_margin`` from a head-on ship or one own
+    ship gives way to in a crossing (the one passing distance: it acts on every such
+    ship predicted to pass closer, and keeps it when it acts), else ``pass_margin``."""
+    if situation in (Situation.HEAD_ON, Situation.CROSSING_GIVE_WAY):
+        return settings.give_way_pass_margin
+    return settings.pass_margin
+
+
 def at_risk(settings: PlannerSettings, k: int, rows: FloatArray, here: FloatArray,
             own_v: FloatArray, nominal: costs.Geometry, t_rel: FloatArray,
-            tcpa_limit: float, range_limit: float | None = None) -> bool:
+            tcpa_limit: float, range_limit: float | None = None,
+            margin: float | None = None) -> bool:
     """Target ``k`` is a risk of collision to act on: its pass on the nominal
-    behaviour comes inside the preferred distance within ``tcpa_limit`` s, it is
-    within ``range_limit`` m (default: the action range) and the range is
-    closing."""
+    behaviour comes inside the preferred distance (contact plus ``margin``, m;
+    default ``pass_margin``) within ``tcpa_limit`` s, it is within ``range_limit`` m
+    (default: the action range) and the range is closing."""
     s = settings
+    margin = s.pass_margin if margin is None else margin
     limit = s.action_range if range_limit is None else range_limit
     rel = rows[k, 0:2] - here
     i_cpa = int(nominal.cpa_index[0, k])
     contact = float(nominal.contact[0, k, i_cpa])
-    return bool(float(nominal.min_distance[0, k]) < contact + s.pass_margin
+    return bool(float(nominal.min_distance[0, k]) < contact + margin
                 and t_rel[i_cpa] <= tcpa_limit and float(np.hypot(*rel)) <= limit
                 and float(rel @ (rows[k, 2:4] - own_v)) <= 0.0)
 
@@ -101,9 +139,23 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
     # and a decision made now without it (the route's way back, the side chosen)
     # runs into it (random_200 runs 6 and 99: a first alteration to port for the
     # target engaged, the head-on ship 4.8-6.6 km ahead left out)
+    # the situation a safe target would be labelled with, and the margin that
+    # engages it (pass_margin)
+    seen: dict[int, Situation] = {}
+    margins: dict[int, float] = {}
+    for k, lab in enumerate(labels):
+        if lab.situation is Situation.SAFE:
+            rel = rows[k, 0:2] - here
+            alpha = wrap_angle(math.atan2(rel[1], rel[0]) + math.pi - float(rows[k, 4]))
+            course_t = math.atan2(rows[k, 3], rows[k, 2]) if np.hypot(
+                *rows[k, 2:4]) > 1e-6 else float(rows[k, 4])
+            ref_bearing = wrap_angle(math.atan2(rel[1], rel[0]) - ref_heading)
+            seen[k] = classify_geometry(ref_bearing, alpha, wrap_angle(course_t - ref_course),
+                                        colregs)
+            margins[k] = pass_margin(s, seen[k])
     grouped = bool(engaged_before) or any(
-        at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa)
-        for k, lab in enumerate(labels) if lab.situation is Situation.SAFE)
+        at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa, margin=margins[k])
+        for k in seen)
     for k, lab in enumerate(labels):
         rel = rows[k, 0:2] - here
         rng = float(np.hypot(*rel))
@@ -112,17 +164,14 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
         bearing = wrap_angle(math.atan2(rel[1], rel[0]) - heading)
         i_cpa = int(nominal.cpa_index[0, k])
         contact = float(nominal.contact[0, k, i_cpa])
-        risk = at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa) or (
-            grouped and at_risk(s, k, rows, here, own_v, nominal, t_rel,
-                                max(s.action_tcpa, s.group_tcpa), math.inf))
         if lab.situation is Situation.SAFE:
+            m = margins[k]
+            risk = at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa,
+                           margin=m) or (
+                grouped and at_risk(s, k, rows, here, own_v, nominal, t_rel,
+                                    max(s.action_tcpa, s.group_tcpa), math.inf, margin=m))
             if risk:
-                alpha = wrap_angle(math.atan2(rel[1], rel[0]) + math.pi - float(rows[k, 4]))
-                course_t = math.atan2(rows[k, 3], rows[k, 2]) if np.hypot(
-                    *rows[k, 2:4]) > 1e-6 else float(rows[k, 4])
-                ref_bearing = wrap_angle(math.atan2(rel[1], rel[0]) - ref_heading)
-                situation = classify_geometry(ref_bearing, alpha,
-                                              wrap_angle(course_t - ref_course), colregs)
+                situation = seen[k]
                 previous = _last_label(lab.history)
                 # rule 13(d): a subsequent alteration of the bearing does not make
                 # the overtaking vessel a crossing vessel until she is finally past
@@ -132,6 +181,7 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
                 lab.situation = previous if lab.repeat and previous is not None \
                     else situation
                 lab.stand_on_free = False
+                lab.seen = motion(rows[k])
                 # rule 17(c) binds "in a crossing situation" only: a ship being
                 # overtaken may turn to port out of the overtaker's way (rule 17(a)(ii))
                 lab.floor = heading if lab.situation is Situation.CROSSING_STAND_ON \
@@ -146,16 +196,23 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
             soon = t_rel[i_cpa] <= s.stand_on_action_tcpa and (
                 rng <= s.stand_on_action_range
                 or t_rel[i_cpa] <= 0.5 * s.stand_on_action_tcpa)
+            # rule 17(a)(ii): only once the give-way ship is observed not to act
+            # (its course and speed those of the label, within change_course and
+            # change_speed); one that has acted is trusted until close quarters,
+            # the pass within half stand_on_action_tcpa (rule 17(b))
+            acted = behaviour_changed(rows[k], lab.seen, s) and s.manoeuvre == "committed"
+            close_quarters = t_rel[i_cpa] <= 0.5 * s.stand_on_action_tcpa
             lab.stand_on_free = (float(nominal.min_distance[0, k]) < contact + s.pass_margin
-                                 and soon)
+                                 and soon and (close_quarters or not acted))
         behind = abs(bearing) >= 0.5 * math.pi or rng >= 3.0 * s.release_range
+        kept = pass_margin(s, lab.situation)
         # hysteresis: not while resuming the route (predicted without the
         # 17(c) floors) would bring it inside the preferred distance again
         # (the label would flicker, and every new stand-on label would move
         # the rule-17(c) floor)
         i_again = int(resumed.cpa_index[0, k])
         again = (float(resumed.min_distance[0, k])
-                 < float(resumed.contact[0, k, i_again]) + s.pass_margin and i_again > 0)
+                 < float(resumed.contact[0, k, i_again]) + kept and i_again > 0)
         std = opening and rng >= s.release_range and behind
         floor_off = (lab.situation.stand_on and k in engaged_before
                      and bool(released[engaged_before.index(k)]))
@@ -170,7 +227,7 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
             if others is not None:
                 i_o = int(others.cpa_index[0, k])
                 again = (float(others.min_distance[0, k])
-                         < float(others.contact[0, k, i_o]) + s.pass_margin and i_o > 0)
+                         < float(others.contact[0, k, i_o]) + kept and i_o > 0)
         # a stand-on target that passes wide whether own ship holds its present
         # course or resumes the route now (predicted without the floor) brings no
         # risk of collision: rule 17 (and its 17(c) floor) no longer applies

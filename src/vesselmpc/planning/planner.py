@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vesselmpc.charts.field import ObstacleField
-from vesselmpc.colav.colregs import ColregsConfig
+from vesselmpc.colav.colregs import ColregsConfig, Situation
 from vesselmpc.conventions import BoolArray, FloatArray, IntArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
@@ -32,7 +32,13 @@ from vesselmpc.planning.choice import choose, choose_idle
 from vesselmpc.planning.contact import DomainSet
 from vesselmpc.planning.decision import Decision, PlannedTrajectory
 from vesselmpc.planning.geometry_memo import GeometryMemo
-from vesselmpc.planning.labels import Label, engaged_targets, update_labels
+from vesselmpc.planning.labels import (
+    Label,
+    behaviour_changed,
+    engaged_targets,
+    motion,
+    update_labels,
+)
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction, ReturnMemo, select
 from vesselmpc.planning.prediction import simulate
 from vesselmpc.planning.robust import RobustMargin
@@ -114,6 +120,10 @@ class ScenarioPlanner:
         self._last_course: float | None = None
         self._fresh_give_way = False
         self._memo: ReturnMemo = {}
+        # the engaged targets' course and speed when the manoeuvre held was decided
+        # (or when they joined it): a change beyond the thresholds lets the
+        # committed manoeuvre be decided again
+        self._seen: dict[int, tuple[float, float]] = {}
         self._floors = StandOnFloors(route, self.route_speed, self.domains, self._labels,
                                      self.settings)
         self.decisions: list[Decision] = []
@@ -211,14 +221,18 @@ class ScenarioPlanner:
             choice, reason, total = choose_idle(land, behaviours=b, current=self._current,
                                                 settings=self.settings)
         else:
+            altered = [k for k in engaged
+                       if behaviour_changed(rows[k], self._seen.get(k), self.settings)]
             choice, reason, total = choose(
                 t, geo, pred, engaged, rows, start, land, geometry.last, behaviours=b,
                 labels=self._labels, ids=[tg.id for tg in self.targets],
                 current=self._current, since=self._since,
                 fresh_give_way=self._fresh_give_way, near_land=self.hazards is not None,
-                route=self.route, settings=self.settings)
+                route=self.route, settings=self.settings, changed=altered)
         if choice != self._current:
             self._since = t
+            self._seen = {}
+        self._seen = {k: self._seen.get(k) or motion(rows[k]) for k in engaged}
         self._current = choice
         traj = PlannedTrajectory(t=t + pred.t, north=pred.position[choice, :, 0].copy(),
                                  east=pred.position[choice, :, 1].copy(),
@@ -289,6 +303,7 @@ class ScenarioPlanner:
                          b.factors[hit], b.nominal[hit], hold, scen.position[hyp],
                          rows[owner, 2:4], release[owner], floors=floors[idx],
                          pass_astern=self._pass_astern(engaged)[idx],
+                         cpa_past=self._cpa_past(engaged)[idx],
                          floor_release=self._floors.release_range(engaged)[idx])
         land[hit] = costs.land_penalty(again, self.hazards, s, margin[hit])
         return land
@@ -306,6 +321,15 @@ class ScenarioPlanner:
         """``(K,)`` the engaged targets that also count as clear when the straight
         return passes astern of them (the stand-on ones, :func:`simulate`)."""
         return np.array([self._labels[i].situation.stand_on for i in engaged], dtype=bool)
+
+    def _cpa_past(self, engaged: list[int]) -> BoolArray:
+        """``(K,)`` the engaged targets clear only once their CPA is past (head-on
+        and give-way crossing ships, ``manoeuvre = "committed"``: :func:`simulate`)."""
+        if self.settings.manoeuvre != "committed":
+            return np.zeros(len(engaged), dtype=bool)
+        return np.array([self._labels[i].situation in (Situation.HEAD_ON,
+                                                       Situation.CROSSING_GIVE_WAY)
+                         for i in engaged], dtype=bool)
 
     def _simulate(self, start: OwnStart, hold: float, scen: TargetScenarios,
                   rows: FloatArray, release: FloatArray,
@@ -328,7 +352,8 @@ class ScenarioPlanner:
             free = np.arange(which.size) == which.size - 1
         return simulate(self.route, self.settings, start, self.route_speed, b.offsets[which],
                         b.factors[which], b.nominal[which], hold, tpos, tvel, rel_d,
-                        floors=floors, floor_exempt=free, pass_astern=astern, memo=self._memo)
+                        floors=floors, floor_exempt=free, pass_astern=astern,
+                        cpa_past=self._cpa_past(engaged)[idx], memo=self._memo)
 
     def _simulate_nominal(self, start: OwnStart, hold: float, scen: TargetScenarios,
                           rows: FloatArray, release: FloatArray
@@ -372,7 +397,8 @@ class ScenarioPlanner:
         pred = simulate(self.route, self.settings, start, self.route_speed, b.offsets[n],
                         b.factors[n], b.nominal[n], hold, scen.position[hyp],
                         rows[scen.owner[hyp], 2:4], release[scen.owner[hyp]],
-                        floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx])
+                        floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx],
+                        cpa_past=self._cpa_past(engaged)[idx])
         return self._geometry(pred, scen, rows)
 
 

@@ -41,6 +41,7 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
              release_distance: FloatArray, floors: FloatArray | None = None,
              floor_exempt: BoolArray | None = None,
              pass_astern: BoolArray | None = None,
+             cpa_past: BoolArray | None = None,
              floor_release: FloatArray | None = None,
              memo: ReturnMemo | None = None) -> Prediction:
     """Simulate every behaviour.
@@ -66,6 +67,9 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
             that has let a vessel on a near-parallel course draw ahead returns to
             the route across its wake; the range of a vessel running alongside
             never opens). None: no target.
+        cpa_past: ``(K,)`` True for targets that count as clear only once the range
+            opens on the held course too (the CPA is past: head-on and give-way
+            ships under ``manoeuvre = "committed"``); None: none.
         floor_release: None (the floors bind throughout), or ``(K,)`` ranges, m:
             target k's floor stops binding a behaviour from the first step at which
             target k is at least ``floor_release[k]`` away and its range opens both
@@ -89,7 +93,8 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
         return simulate_stepwise(route, settings, start, route_speed, offsets, factors,
                                  nominal, hold_course, target_position, target_velocity,
                                  release_distance, floors=floors, floor_exempt=floor_exempt,
-                                 pass_astern=pass_astern, floor_release=floor_release)
+                                 pass_astern=pass_astern, floor_release=floor_release,
+                                 cpa_past=cpa_past)
     n_b = offsets.size
     steps = settings.steps
     fl = np.zeros(0) if floors is None else np.asarray(floors, dtype=float).reshape(-1)
@@ -113,8 +118,11 @@ def simulate(route: Route, settings: PlannerSettings, start: OwnStart, route_spe
         state, position, rate = _held(settings, start, held, slow)
         astern = (np.zeros(n_k, dtype=bool) if pass_astern is None
                   else np.asarray(pass_astern, dtype=bool).reshape(n_k))
+        past = (np.zeros(n_k, dtype=bool) if cpa_past is None
+                else np.asarray(cpa_past, dtype=bool).reshape(n_k))
         clear_step = _clear_steps(route, settings, route_speed, position, nominal,
-                                  target_position, target_velocity, release_distance, astern)
+                                  target_position, target_velocity, release_distance, astern,
+                                  state, past)
     step_returns(route, settings, route_speed, state, position, rate, clear_step, raw, slow,
                  fl, binding, memo)
     rate[steps] = rate[steps - 1]
@@ -192,11 +200,13 @@ block are not tested in the next)."""
 def _clear_steps(route: Route, settings: PlannerSettings, route_speed: float,
                  position: FloatArray, nominal: BoolArray, target_position: FloatArray,
                  target_velocity: FloatArray, release_distance: FloatArray,
-                 astern: BoolArray) -> IntArray:
+                 astern: BoolArray, state: FloatArray, past: BoolArray) -> IntArray:
     """``(B,)`` every behaviour's first step of the return to the route (T+1: never;
     0 for the nominal one) on its held motion ``position`` ``(T+1, 2, B)`` m: the first
     step at which every engaged target is past and clear (:func:`simulate`), tested
-    for every behaviour and target over ``_CLEAR_BLOCK`` steps at a time."""
+    for every behaviour and target over ``_CLEAR_BLOCK`` steps at a time (``state``
+    ``(T+1, 2, B)``: the held course and speed; ``past`` ``(K,)``: the targets whose
+    CPA must be past, :func:`_clear_now`)."""
     steps = settings.steps
     n_b = position.shape[2]
     clear_step = np.where(nominal, 0, steps + 1).astype(np.int64)
@@ -209,7 +219,7 @@ def _clear_steps(route: Route, settings: PlannerSettings, route_speed: float,
         hi = min(lo + _CLEAR_BLOCK, steps)
         now = _clear_now(route, settings, route_speed, position[lo:hi][:, :, pending],
                          target_position[:, lo:hi], target_velocity, release_distance,
-                         astern)
+                         astern, state[lo:hi][:, :, pending], past)
         hit = now.any(axis=0)
         clear_step[pending[hit]] = lo + np.argmax(now[:, hit], axis=0)
         pending = pending[~hit]
@@ -219,9 +229,15 @@ def _clear_steps(route: Route, settings: PlannerSettings, route_speed: float,
 def _clear_now(route: Route, settings: PlannerSettings, route_speed: float,
                position: FloatArray, target_position: FloatArray,
                target_velocity: FloatArray, release_distance: FloatArray,
-               astern: BoolArray) -> BoolArray:
+               astern: BoolArray, state: FloatArray, past: BoolArray) -> BoolArray:
     """``(N, B)``: every engaged target past and clear of the behaviours at positions
-    ``(N, 2, B)`` m (targets at ``(K, N, 2)``)."""
+    ``(N, 2, B)`` m (targets at ``(K, N, 2)``; ``state`` ``(N, 2, B)`` the held
+    course, rad, and speed, m/s).
+
+    Past and clear: beyond the release distance and the range opening if own ship
+    resumed the route now; for the targets ``past`` the range opening on the held
+    course too (the CPA is past: the return never turns towards a ship still
+    closing, and at its CPA own ship still holds the alteration)."""
     north, east = position[:, 0], position[:, 1]  # (N, B)
     los = route.los_course_ne(north, east, settings.lookahead, settings.max_intercept)
     tn = target_position[..., 0].T[:, None, :]  # (N, 1, K)
@@ -236,6 +252,11 @@ def _clear_now(route: Route, settings: PlannerSettings, route_speed: float,
     we = ve - (route_speed * np.sin(los))[..., None]
     dot = dn * wn + de * we
     ok = (dot > 0.0) & (dn * dn + de * de > release2)
+    if past.any():
+        chi, u = state[:, 0], state[:, 1]  # (N, B)
+        hn = vn - (u * np.cos(chi))[..., None]
+        he = ve - (u * np.sin(chi))[..., None]
+        ok &= (dn * hn + de * he > 0.0) | ~past
     if astern.any():
         # the straight return's CPA: beyond the release distance, with own ship
         # astern of the target there

@@ -40,6 +40,9 @@ class CostWeights(Section, path="collision.planner.weights"):
         detour: the fraction of the horizon a behaviour spends before its return to
             the route (1 when it never returns: an encounter left unresolved).
         off_route: per km off the route at the end of the horizon.
+        route_deviation: per km of the largest distance off the route over the
+            horizon (the route deviation: of two alterations that keep the passing
+            distance, the one that leads less far from the route).
         switch: starting a new manoeuvre (plus ``course_change`` per 90 degrees squared;
             easing a manoeuvre or resuming the route pays no ``switch``).
         course_change: see ``switch``.
@@ -62,8 +65,13 @@ class CostWeights(Section, path="collision.planner.weights"):
     parallel: NonNegative = 0.3
     detour: NonNegative = 6.0
     off_route: NonNegative = 1.0
+    route_deviation: NonNegative = 2.0
     switch: NonNegative = 1.5
     course_change: NonNegative = 2.0
+
+
+MANOEUVRES = ("committed", "eased")
+"""The planner's manoeuvre policies (:attr:`PlannerSettings.manoeuvre`)."""
 
 
 def _default_offsets() -> tuple[float, ...]:
@@ -93,6 +101,16 @@ class PlannerSettings(Section, path="collision.planner"):
             is engaged with it: one decision for the whole conflict, not one per
             target as each crosses ``action_tcpa``, s.
         pass_margin: preferred passing distance = domain contact distance plus this, m.
+        give_way_pass_margin: the same from a head-on ship or one own ship gives way
+            to in a crossing, m: the one passing distance of those encounters (the
+            planner acts on every such ship predicted to pass inside it, and keeps
+            it when it acts: the least readily apparent alteration, started by
+            ``latest_action_tcpa``, gives about that much).
+        latest_action_tcpa: with ``manoeuvre = "committed"``, the alteration for a
+            head-on or give-way ship may wait (the route kept, the ship watched)
+            while the least readily apparent one started now would pass more than
+            ``STAND_BY_EXCESS`` times the passing distance, but not once the pass is
+            this close in time, s (rule 16: early; no bigger than needed).
         min_give_way_offset: smallest first course offset while a crossing give-way or
             an overtaken target is engaged (readily apparent, rules 8(b), 16), rad.
         min_head_on_offset: the same for a head-on target (rule 14), rad.
@@ -113,7 +131,20 @@ class PlannerSettings(Section, path="collision.planner"):
         clear_intercept: the same, once no target is engaged (every one past and
             clear, nothing a risk), in open water (no chart), rad: a steeper return
             when nothing is about.
-        hold_time: shortest time a new behaviour is held (hysteresis), s.
+        manoeuvre: ``"committed"`` (default): one alteration per encounter, held
+            until every ship it was made for is past and clear (the prediction's
+            return test), then the route; decided again only when it no longer keeps
+            the passing distance, a ship joins the encounter that it does not clear,
+            or a ship's course or speed changes beyond ``change_course`` /
+            ``change_speed``, never eased and never a parallel track.
+            ``"eased"``: the earlier behaviour, held ``hold_time`` and then re-chosen
+            every step (easing to a smaller offset, the parallel track).
+        change_course: a target whose course over ground differs by more than this
+            from the course it had when the manoeuvre was decided (or, for rule 17,
+            when it was labelled) has changed its behaviour, rad.
+        change_speed: the same for its speed, m/s.
+        hold_time: with ``manoeuvre = "eased"``, the shortest time a new behaviour is
+            held (hysteresis), s.
         land_hysteresis: with a chart, a behaviour other than the one held and the
             route is taken only if its predicted path keeps this much further off the
             hazards than the safety distance, m (the land test's hysteresis band).
@@ -133,6 +164,8 @@ class PlannerSettings(Section, path="collision.planner"):
     action_range: Positive = 4500.0
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
+    give_way_pass_margin: NonNegative = 400.0
+    latest_action_tcpa: NonNegative = 320.0
     min_give_way_offset: NonNegative = math.radians(30.0)
     min_head_on_offset: NonNegative = math.radians(20.0)
     stand_on_action_tcpa: NonNegative = 240.0
@@ -145,6 +178,9 @@ class PlannerSettings(Section, path="collision.planner"):
     lookahead: Positive = 400.0
     max_intercept: Positive = math.radians(30.0)
     clear_intercept: Positive = math.radians(45.0)
+    manoeuvre: str = "committed"
+    change_course: Positive = math.radians(10.0)
+    change_speed: Positive = 1.0
     hold_time: NonNegative = 120.0
     land_hysteresis: NonNegative = 15.0
     weights: CostWeights = CostWeights()
@@ -159,8 +195,12 @@ class PlannerSettings(Section, path="collision.planner"):
         if any(abs(o) > math.pi for o in self.course_offsets):
             raise ConfigError("collision.planner.course_offsets_deg",
                               "must lie within [-180, 180] degrees")
+        if self.manoeuvre not in MANOEUVRES:
+            raise ConfigError("collision.planner.manoeuvre",
+                              f"must be one of {', '.join(MANOEUVRES)}, got "
+                              f"{self.manoeuvre!r}")
         for name in ("min_give_way_offset", "min_head_on_offset", "max_intercept",
-                     "clear_intercept"):
+                     "clear_intercept", "change_course"):
             checked_radians(f"collision.planner.{name}", getattr(self, name),
                             f"collision.planner.{name}_deg")
         if 1.0 not in self.speed_factors:

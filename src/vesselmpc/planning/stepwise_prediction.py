@@ -20,6 +20,7 @@ def simulate_stepwise(route: Route, settings: PlannerSettings, start: OwnStart,
                       floors: FloatArray | None = None,
                       floor_exempt: BoolArray | None = None,
                       pass_astern: BoolArray | None = None,
+                      cpa_past: BoolArray | None = None,
                       floor_release: FloatArray | None = None) -> Prediction:
     """:func:`~vesselmpc.planning.prediction.simulate` one prediction step at a time for
     every behaviour (the floors lifting along the prediction with ``floor_release``)."""
@@ -52,6 +53,8 @@ def simulate_stepwise(route: Route, settings: PlannerSettings, start: OwnStart,
     u_clear = np.full(n_b, route_speed)
     astern = (np.zeros(n_k, dtype=bool) if pass_astern is None
               else np.asarray(pass_astern, dtype=bool).reshape(n_k))
+    past = (np.zeros(n_k, dtype=bool) if cpa_past is None
+            else np.asarray(cpa_past, dtype=bool).reshape(n_k))
     fl = np.zeros(0) if floors is None else np.asarray(floors, dtype=float).reshape(-1)
     has_floor = np.isfinite(fl)
     if floor_release is not None and fl.size != n_k:
@@ -79,6 +82,11 @@ def simulate_stepwise(route: Route, settings: PlannerSettings, start: OwnStart,
                 we = ve[None, :] - (route_speed * np.sin(los))[:, None]
                 dot = dn * wn + de * we
                 ok = (dot > 0.0) & (dn * dn + de * de > release2[None, :])
+                if past.any():
+                    # ... and opening on the held course too: the CPA is past
+                    hn = vn[None, :] - (u * np.cos(chi))[:, None]
+                    he = ve[None, :] - (u * np.sin(chi))[:, None]
+                    ok &= (dn * hn + de * he > 0.0) | ~past[None, :]
                 if astern.any():
                     # the straight return's CPA: beyond the release distance, with
                     # own ship astern of the target there

@@ -59,7 +59,11 @@ class PlannerConfig(Strict):
     A scenario-based planner (docs/planning.md): behaviours ``course_offsets_deg`` x
     ``speed_factors`` simulated over ``horizon`` s against all targets; a target is
     acted on once its pass on the route comes inside the domain contact distance plus
-    ``pass_margin`` (m) within ``action_tcpa`` s and ``action_range`` m; while one is,
+    ``pass_margin`` (m; ``give_way_pass_margin`` for a head-on ship or one own ship
+    gives way to in a crossing: the passing distance kept from it, and the one that
+    makes the planner act) within ``action_tcpa`` s and ``action_range`` m (the
+    alteration for such a ship may wait while a readily apparent one would pass much
+    wider, until ``latest_action_tcpa`` s before the pass); while one is,
     every target whose pass does so within ``group_tcpa`` s (at any range) is engaged
     with it. Course alterations are at least ``min_give_way_offset_deg`` (crossing
     give-way, overtaking) and
@@ -69,8 +73,15 @@ class PlannerConfig(Strict):
     ``course_time_constant``, ``speed_time_constant`` (s) and ``acceleration`` (m/s^2)
     shape the own-ship response model; ``lookahead`` (m) and ``max_intercept_deg`` the
     line-of-sight return to the route (``clear_intercept_deg`` once no target is
-    engaged, in open water). With a chart, a behaviour other than the one held and
-    the route is taken only if its path keeps ``land_hysteresis`` m more than the
+    engaged, in open water). ``manoeuvre = "committed"``: one alteration per
+    encounter, held until every ship it was made for is past and clear, decided again
+    only when it no longer keeps the passing distance, a ship joins that it does not
+    clear, or a ship's course or speed changes by more than ``change_course_deg`` /
+    ``change_speed`` (m/s; the same thresholds tell whether a give-way ship has acted,
+    rule 17(a)(ii)); ``"eased"``: the earlier policy, a behaviour held ``hold_time``
+    s and then re-chosen (easing, the parallel track). With a chart, a behaviour
+    other than the one held and the route is taken only if its path keeps
+    ``land_hysteresis`` m more than the
     safety distance off the hazards. ``[collision.planner.target_motion]``: the
     targets' rate-of-turn estimate from their reports, the bounded prediction of a turn
     in progress and its further hypotheses (the turn cut short to ``turn_fractions``
@@ -88,6 +99,8 @@ class PlannerConfig(Strict):
     action_range: Positive = 4500.0
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
+    give_way_pass_margin: NonNegative = 400.0
+    latest_action_tcpa: NonNegative = 320.0
     min_give_way_offset_deg: AlterationDeg = 30.0
     min_head_on_offset_deg: AlterationDeg = 20.0
     stand_on_action_tcpa: NonNegative = 240.0
@@ -100,6 +113,9 @@ class PlannerConfig(Strict):
     lookahead: Positive = 400.0
     max_intercept_deg: InterceptDeg = 30.0
     clear_intercept_deg: InterceptDeg = 45.0
+    manoeuvre: Literal["committed", "eased"] = "committed"
+    change_course_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 10.0
+    change_speed: Positive = 1.0
     hold_time: NonNegative = 120.0
     land_hysteresis: NonNegative = 15.0
     weights: CostWeights = CostWeights()

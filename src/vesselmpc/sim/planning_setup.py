@@ -64,7 +64,8 @@ def planner_settings(cfg: PlannerConfig) -> PlannerSettings:
         course_offsets=tuple(math.radians(d) for d in cfg.course_offsets_deg),
         speed_factors=tuple(cfg.speed_factors), action_tcpa=cfg.action_tcpa,
         action_range=cfg.action_range, group_tcpa=cfg.group_tcpa,
-        pass_margin=cfg.pass_margin,
+        pass_margin=cfg.pass_margin, give_way_pass_margin=cfg.give_way_pass_margin,
+        latest_action_tcpa=cfg.latest_action_tcpa,
         min_give_way_offset=math.radians(cfg.min_give_way_offset_deg),
         min_head_on_offset=math.radians(cfg.min_head_on_offset_deg),
         stand_on_action_tcpa=cfg.stand_on_action_tcpa,
@@ -74,6 +75,8 @@ def planner_settings(cfg: PlannerConfig) -> PlannerSettings:
         speed_time_constant=cfg.speed_time_constant, acceleration=cfg.acceleration,
         lookahead=cfg.lookahead, max_intercept=math.radians(cfg.max_intercept_deg),
         clear_intercept=math.radians(cfg.clear_intercept_deg),
+        manoeuvre=cfg.manoeuvre, change_course=math.radians(cfg.change_course_deg),
+        change_speed=cfg.change_speed,
         hold_time=cfg.hold_time, land_hysteresis=cfg.land_hysteresis,
         weights=cfg.weights, target_motion=cfg.target_motion)
 
