@@ -3,7 +3,9 @@
 Sections: ``[campaign]`` (name, seed, runs, duration, backend), ``[generator]`` (the
 encounter distributions, :class:`~vesselmpc.encounters.settings.GeneratorConfig`),
 ``[imazu]`` (optional: run the fixed Imazu cases instead of random draws,
-:class:`~vesselmpc.encounters.imazu.ImazuConfig`),
+:class:`~vesselmpc.encounters.imazu.ImazuConfig`), ``[fixed]`` (optional: named
+encounters given by course, speed ratio and crossing offset,
+:class:`~vesselmpc.encounters.fixed.FixedConfig`),
 ``[scenario]`` (``overrides`` applied to every generated scenario, in the
 ``key.path=value`` form of ``vesselmpc run --set``) and ``[scoring]``
 (:class:`~vesselmpc.evaluation.scoring_config.ScoringConfig`). Unknown keys are errors
@@ -22,6 +24,7 @@ from typing import Annotated, Any
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from vesselmpc.control.backends import DEFAULT_BACKEND, BackendName
+from vesselmpc.encounters.fixed import FixedConfig, fixed_scenarios
 from vesselmpc.encounters.generator import (
     GeneratedScenario,
     generate_scenario,
@@ -110,23 +113,22 @@ class CampaignSpec(Strict):
     scenario: ScenarioSettings = ScenarioSettings()
     scoring: ScoringConfig = ScoringConfig()
     imazu: ImazuConfig | None = None
+    fixed: FixedConfig | None = None
     variants: list[Variant] = []
 
     @model_validator(mode="after")
     def _timing(self) -> CampaignSpec:
+        if self.fixed is not None:
+            if self.imazu is not None:
+                raise ConfigError("fixed", "not with [imazu] (give one set of fixed cases)")
+            if self.variants:
+                raise ConfigError("variants", "not with [fixed] (list each setting as a case)")
+            self._check_cases("fixed", self.fixed, "the fixed cases make")
         if self.imazu is not None:
-            expected = self.imazu.runs(self.generator)
-            if self.campaign.runs != expected:
-                raise ConfigError("campaign.runs", f"the Imazu suite has {expected} runs "
-                                  f"({len(self.imazu.cases)} cases x "
-                                  f"{len(self.generator.domains)} domains), got "
-                                  f"{self.campaign.runs}")
-            latest = self.imazu.tcpa + self.imazu.post_cpa
-            if latest > self.campaign.duration:
-                raise ConfigError("imazu.tcpa", f"tcpa plus post_cpa ({latest:g} s) exceeds "
-                                  f"campaign.duration ({self.campaign.duration:g} s)")
+            self._check_cases("imazu", self.imazu, "the Imazu suite has")
         latest = self.generator.tcpa[1] + self.generator.post_cpa
-        if self.imazu is None and latest > self.campaign.duration:  # Imazu: its own tcpa
+        fixed_cases = self.imazu is not None or self.fixed is not None  # their own tcpa
+        if not fixed_cases and latest > self.campaign.duration:
             raise ConfigError("generator.tcpa", f"the latest TCPA plus post_cpa ({latest:g} s) "
                               f"exceeds campaign.duration ({self.campaign.duration:g} s)")
         if self.variants and self.imazu is not None:
@@ -147,9 +149,24 @@ class CampaignSpec(Strict):
                         route_length(self.generator, self.campaign.duration))
         return self
 
+    def _check_cases(self, section: str, cases: FixedConfig | ImazuConfig, what: str) -> None:
+        """The run count and the timing of a set of fixed cases (``[fixed]``, ``[imazu]``)."""
+        expected = cases.runs(self.generator)
+        if self.campaign.runs != expected:
+            raise ConfigError("campaign.runs", f"{what} {expected} runs ({len(cases.cases)} "
+                              f"cases x {len(self.generator.domains)} domains), got "
+                              f"{self.campaign.runs}")
+        latest = cases.tcpa + cases.post_cpa
+        if latest > self.campaign.duration:
+            raise ConfigError(f"{section}.tcpa", f"tcpa plus post_cpa ({latest:g} s) exceeds "
+                              f"campaign.duration ({self.campaign.duration:g} s)")
+
     def digest(self) -> str:
         """Hash of the whole specification (16 hex digits)."""
-        payload = json.dumps(self.model_dump(mode="json"), sort_keys=True)
+        data = self.model_dump(mode="json")
+        if data.get("fixed") is None:  # campaigns without [fixed] keep their digests
+            data.pop("fixed", None)
+        payload = json.dumps(data, sort_keys=True)
         return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
     def generate(self, start: int = 0, runs: int | None = None) -> list[GeneratedScenario]:
@@ -157,6 +174,11 @@ class CampaignSpec(Strict):
         variants, each of those encounters under every variant (run ``index`` =
         ``variant * runs + encounter``)."""
         count = self.campaign.runs - start if runs is None else runs
+        if self.fixed is not None:
+            cases = fixed_scenarios(self.fixed, self.generator, self.campaign.duration,
+                                    self.campaign.name, self.scenario.overrides,
+                                    self.campaign.pad_targets)
+            return cases[start:start + count]
         if self.imazu is not None:
             cases = imazu_scenarios(self.imazu, self.generator, self.campaign.duration,
                                     self.campaign.name, self.scenario.overrides,
