@@ -1,0 +1,192 @@
+"""The committed manoeuvre (issue 27) on hand-built encounters: own ship follows each
+plan exactly (no solver). One readily apparent alteration, held until the ship it was
+made for is past and clear, no turn to port towards a head-on ship, a stand-on ship
+that waits while the give-way ship acts, and one passing distance.
+
+Own ship at the origin heading north at 5 m/s on a route due north; a target row is
+``[north, east, v_north, v_east, heading]``.
+"""
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from vesselmpc.planning.decision import Decision
+from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
+from vesselmpc.planning.route import Route
+from vesselmpc.planning.settings import PlannerSettings
+
+U = 5.0
+STEP = 10.0
+
+
+def _planner(**settings: object) -> ScenarioPlanner:
+    return ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
+                           [PlannerTarget("T1", radius=40.0)], own_radius=40.0,
+                           safety_distance=20.0,
+                           settings=PlannerSettings(**settings))  # type: ignore[arg-type]
+
+
+def _crossing(course_deg: float, speed: float, tcpa: float,
+              dcpa_east: float = 0.0) -> Callable[[float], np.ndarray]:
+    """A constant-velocity target that passes ``(U tcpa, dcpa_east)`` at ``tcpa``."""
+    c = math.radians(course_deg)
+    v = speed * np.array([math.cos(c), math.sin(c)])
+    p = np.array([U * tcpa, dcpa_east]) - v * tcpa
+
+    def at(t: float) -> np.ndarray:
+        q = p + v * t
+        return np.array([[q[0], q[1], v[0], v[1], c]])
+    return at
+
+
+def _follow(p: ScenarioPlanner, target: Callable[[float], np.ndarray], duration: float
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[Decision]]:
+    """Own ship on each plan's trajectory: times, states, target rows, decisions."""
+    state = np.array([0.0, 0.0, 0.0, U, 0.0, 0.0])
+    ts, states, rows, decisions = [], [], [], []
+    t = 0.0
+    while t <= duration:
+        r = target(t)
+        d = p.plan(t, state, r)
+        ts.append(t)
+        states.append(state.copy())
+        rows.append(r[0])
+        decisions.append(d)
+        tr = d.trajectory
+        nxt = t + STEP
+        state = np.array([np.interp(nxt, tr.t, tr.north), np.interp(nxt, tr.t, tr.east),
+                          np.interp(nxt, tr.t, tr.course), np.interp(nxt, tr.t, tr.speed),
+                          0.0, np.interp(nxt, tr.t, tr.rate)])
+        t = nxt
+    return np.array(ts), np.array(states), np.array(rows), decisions
+
+
+def _alterations(decisions: list[Decision]) -> list[tuple[float, float]]:
+    """The distinct manoeuvres decided: ``(course offset, speed factor)`` in order."""
+    out: list[tuple[float, float]] = []
+    for d in decisions:
+        if d.manoeuvring and (not out or out[-1] != (d.course_offset, d.speed_factor)):
+            out.append((d.course_offset, d.speed_factor))
+    return out
+
+
+def test_a_give_way_alteration_is_held_until_the_ship_is_past_and_clear() -> None:
+    # a ship crossing from starboard at right angles, on a collision course: one
+    # starboard alteration of at least 30 deg, held (heading at least 25 deg to
+    # starboard of the route) until her CPA has passed; no easing, no parallel track
+    p = _planner()
+    _t, x, rows, decisions = _follow(p, _crossing(270.0, U, 600.0), 1200.0)
+    assert len(_alterations(decisions)) == 1
+    offset, factor = _alterations(decisions)[0]
+    assert offset >= math.radians(30.0) - 1e-9 and factor == 1.0
+    dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
+    i_cpa = int(np.argmin(dist))
+    first = next(i for i, d in enumerate(decisions) if d.manoeuvring)
+    # the turn takes about half a minute at 1 deg/s
+    held = x[first + 4:i_cpa + 1, 2]
+    assert held.size > 10 and np.all(held >= math.radians(25.0))
+    # the return (the first step back on the route's behaviour) comes with the range
+    # opening: the ship is past
+    back = next(i for i in range(first, len(decisions)) if not decisions[i].manoeuvring)
+    assert back > i_cpa
+    assert "past and clear" in decisions[back].reason
+    assert dist[i_cpa] >= 100.0 + 150.0  # at least the preferred distance
+    assert not decisions[-1].manoeuvring and abs(x[-1, 1]) < abs(x[:, 1]).max()
+
+
+def test_the_eased_policy_still_steps_back_before_the_cpa() -> None:
+    # the earlier behaviour stays selectable: re-chosen after hold_time, it eases
+    # the alteration (or takes the parallel track) before the ship is past
+    p = _planner(manoeuvre="eased", latest_action_tcpa=600.0)
+    _t, x, rows, decisions = _follow(p, _crossing(270.0, U, 600.0), 900.0)
+    dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
+    i_cpa = int(np.argmin(dist))
+    assert len(_alterations(decisions[:i_cpa])) > 1 or \
+        np.min(x[:i_cpa, 2][x[:i_cpa, 2] > 0.0]) < math.radians(25.0)
+
+
+def test_no_turn_to_port_towards_a_head_on_ship_before_she_is_past() -> None:
+    # head-on, to pass 100 m to port on the route: the alteration is to starboard
+    # and the heading is never to port of the route's course while she closes
+    p = _planner()
+    _t, x, rows, decisions = _follow(p, _crossing(180.0, U, 600.0, dcpa_east=-100.0), 1000.0)
+    rel = rows[:, 0:2] - x[:, 0:2]
+    closing = np.einsum("ij,ij->i", rel, rows[:, 2:4] - x[:, 3:4] * np.stack(
+        [np.cos(x[:, 2]), np.sin(x[:, 2])], axis=1)) < 0.0
+    assert _alterations(decisions)[0][0] >= math.radians(20.0) - 1e-9
+    assert len(_alterations(decisions)) == 1
+    assert np.all(x[closing, 2] >= -1e-6)
+    i_cpa = int(np.argmin(np.hypot(rel[:, 0], rel[:, 1])))
+    assert x[i_cpa, 2] > 0.0  # at her CPA still to starboard of the route's course
+
+
+def test_an_alteration_waits_while_a_readily_apparent_one_would_pass_far_wider() -> None:
+    # a head-on ship 580 s out: 30 deg now would pass about four times the passing
+    # distance; the alteration comes later, but at least latest_action_tcpa before
+    # the pass
+    s = PlannerSettings()
+    p = _planner()
+    t, _x, _rows, decisions = _follow(p, _crossing(180.0, U, 600.0), 400.0)
+    engaged = next(i for i, d in enumerate(decisions) if d.engaged)
+    first = next(i for i, d in enumerate(decisions) if d.manoeuvring)
+    assert first > engaged and "stand by" in decisions[engaged].reason
+    assert 600.0 - t[first] >= s.latest_action_tcpa - STEP
+
+
+def _stand_on_target(turns_at: float | None) -> Callable[[float], np.ndarray]:
+    """A ship crossing from port at right angles on a collision course (own ship
+    stands on); with ``turns_at`` (s) she alters 40 deg to starboard then."""
+    base = _crossing(90.0, U, 600.0)
+
+    def at(t: float) -> np.ndarray:
+        if turns_at is None or t <= turns_at:
+            return base(t)
+        r0 = base(turns_at)[0]
+        c = math.radians(130.0)
+        v = U * np.array([math.cos(c), math.sin(c)])
+        q = r0[0:2] + v * (t - turns_at)
+        return np.array([[q[0], q[1], v[0], v[1], c]])
+    return at
+
+
+def test_the_stand_on_ship_waits_while_the_give_way_ship_acts() -> None:
+    # rule 17: the stand-on ship keeps course and speed; with a give-way ship that
+    # does not act she acts at the 17(a)(ii) stage (to starboard, never to port for
+    # a ship on her port side); with one that has altered, she keeps on
+    p = _planner()
+    _, x, rows, silent = _follow(p, _stand_on_target(None), 600.0)
+    acted = [d for d in silent if d.manoeuvring]
+    assert acted and all(d.course_offset >= 0.0 for d in acted)
+    first = next(i for i, d in enumerate(silent) if d.manoeuvring)
+    assert 600.0 - first * STEP <= PlannerSettings().stand_on_action_tcpa + STEP
+    p = _planner()
+    _, x, rows, decisions = _follow(p, _stand_on_target(250.0), 600.0)
+    assert not any(d.manoeuvring for d in decisions)
+    dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
+    assert dist.min() > 100.0
+
+
+def test_one_passing_distance_acts_on_a_ship_passing_inside_it() -> None:
+    # a ferry crossing from starboard whose track passes 400 m ahead (a pass of
+    # about 280 m on the route: more than the other ships' preferred distance,
+    # inside the one kept from a give-way ship) is acted on; one passing 900 m
+    # ahead is left alone
+    near = _crossing(270.0, U, 600.0, dcpa_east=0.0)
+
+    def ahead(track: float) -> Callable[[float], np.ndarray]:
+        def at(t: float) -> np.ndarray:
+            r = near(t).copy()
+            r[0, 0] += track
+            return r
+        return at
+    s = PlannerSettings()
+    _, x, rows, decisions = _follow(_planner(), ahead(400.0), 1100.0)
+    dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
+    assert any(d.manoeuvring for d in decisions)
+    assert dist.min() >= 100.0 + s.give_way_pass_margin - 0.5 * s.pass_margin
+    _, x, rows, decisions = _follow(_planner(), ahead(900.0), 1100.0)
+    assert not any(d.manoeuvring for d in decisions)
+    dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
+    assert dist.min() >= 100.0 + s.give_way_pass_margin
