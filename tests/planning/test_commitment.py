@@ -11,6 +11,7 @@ import math
 from collections.abc import Callable
 
 import numpy as np
+from following import follow
 
 from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
@@ -44,23 +45,9 @@ def _crossing(course_deg: float, speed: float, tcpa: float,
 def _follow(p: ScenarioPlanner, target: Callable[[float], np.ndarray], duration: float
             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[Decision]]:
     """Own ship on each plan's trajectory: times, states, target rows, decisions."""
-    state = np.array([0.0, 0.0, 0.0, U, 0.0, 0.0])
-    ts, states, rows, decisions = [], [], [], []
-    t = 0.0
-    while t <= duration:
-        r = target(t)
-        d = p.plan(t, state, r)
-        ts.append(t)
-        states.append(state.copy())
-        rows.append(r[0])
-        decisions.append(d)
-        tr = d.trajectory
-        nxt = t + STEP
-        state = np.array([np.interp(nxt, tr.t, tr.north), np.interp(nxt, tr.t, tr.east),
-                          np.interp(nxt, tr.t, tr.course), np.interp(nxt, tr.t, tr.speed),
-                          0.0, np.interp(nxt, tr.t, tr.rate)])
-        t = nxt
-    return np.array(ts), np.array(states), np.array(rows), decisions
+    t, x, rows, decisions = follow(p, target, duration, STEP,
+                                   np.array([0.0, 0.0, 0.0, U, 0.0, 0.0]))
+    return t, x, rows[:, 0], decisions
 
 
 def _alterations(decisions: list[Decision]) -> list[tuple[float, float]]:

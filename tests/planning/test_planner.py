@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from following import follow
 from shapely.geometry import LineString, Point, box
 
 from vesselmpc.charts import Chart, Obstacle, ObstacleField, ObstacleKind
@@ -219,19 +220,9 @@ def test_an_uncertain_target_gets_the_wider_berth_of_the_robust_margin() -> None
 def _follow(p: ScenarioPlanner, rows: np.ndarray, duration: float,
             step: float = 5.0) -> list[tuple[float, np.ndarray, dict[str, str]]]:
     """Own ship follows each plan's trajectory exactly; ``(t, state, labels)`` per step."""
-    state = OWN.copy()
-    out = []
-    t = 0.0
-    while t <= duration:
-        d = p.plan(t, state, advance(rows, t))
-        out.append((t, state.copy(), dict(d.situations)))
-        tr = d.trajectory
-        nxt = t + step
-        state = np.array([np.interp(nxt, tr.t, tr.north), np.interp(nxt, tr.t, tr.east),
-                          np.interp(nxt, tr.t, tr.course), np.interp(nxt, tr.t, tr.speed),
-                          0.0, np.interp(nxt, tr.t, tr.rate)])
-        t = nxt
-    return out
+    t, x, _, decisions = follow(p, lambda t: advance(rows, t), duration, step, OWN)
+    return [(float(ti), xi, dict(d.situations)) for ti, xi, d in zip(t, x, decisions,
+                                                                     strict=True)]
 
 
 def test_return_after_giving_way_never_turns_to_port_for_a_stand_on_target_on_port() -> None:
