@@ -139,7 +139,8 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     note = ""
     if committed:
         best, held, note = _committed(best, total, risk, pred, current, wrong_side,
-                                      [ids[k] for k in changed], b, s)
+                                      [ids[k] for k in changed], b, s,
+                                      _keeps_passes(geo, current, engaged, margins))
         if current == b.nominal_index and best != current and not near_land:
             best, note = _stand_by(best, geo, pred, engaged, situations, margins, b, s)
     else:
@@ -195,14 +196,27 @@ def _stand_by(best: int, geo: costs.Geometry, pred: Prediction, engaged: list[in
 
 
 HOLD_SHORTFALL = 0.5
-"""A committed manoeuvre is decided again once its predicted pass of a ship falls
-short of the preferred passing distance by more than this share of ``pass_margin``
-(its risk above ``HOLD_SHORTFALL**2`` times ``weights.clearance``)."""
+"""A committed manoeuvre is decided again once its predicted pass of a ship it was
+made for falls short of the passing distance by more than this share of that ship's
+margin (:func:`~vesselmpc.planning.labels.pass_margin`), or its path is predicted to
+enter the domain of any ship."""
+
+
+def _keeps_passes(geo: costs.Geometry, current: int, engaged: list[int],
+                  margins: FloatArray) -> bool:
+    """The behaviour ``current`` passes every engaged ship within
+    :data:`HOLD_SHORTFALL` of its passing distance."""
+    for k in engaged:
+        contact = float(geo.contact[current, k, geo.cpa_index[current, k]])
+        wanted = contact + (1.0 - HOLD_SHORTFALL) * float(margins[k])
+        if float(geo.min_distance[current, k]) < wanted:
+            return False
+    return True
 
 
 def _committed(best: int, total: FloatArray, risk: FloatArray, pred: Prediction,
                current: int, wrong_side: bool, changed: list[str], b: Behaviours,
-               s: PlannerSettings) -> tuple[int, bool, str]:
+               s: PlannerSettings, passes: bool) -> tuple[int, bool, str]:
     """The choice under ``manoeuvre = "committed"`` (see :func:`choose`): the
     behaviour, whether it is the one held, and a note for the reason."""
     n = b.nominal_index
@@ -213,8 +227,10 @@ def _committed(best: int, total: FloatArray, risk: FloatArray, pred: Prediction,
         # the held manoeuvre's own prediction returns now: every ship it was
         # made for is past and clear (rule 8(d))
         return n, False, " (past and clear: return to the route)"
-    keeps = (np.isfinite(total[current]) and not wrong_side
-             and risk[current] <= HOLD_SHORTFALL ** 2 * s.weights.clearance)
+    # the ships it was made for keep their passing distance (within HOLD_SHORTFALL)
+    # and no other ship's domain is predicted to be entered
+    keeps = (np.isfinite(total[current]) and not wrong_side and passes
+             and risk[current] < s.weights.collision)
     if keeps and not changed:
         return current, True, ""
     if changed:

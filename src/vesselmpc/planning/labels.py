@@ -242,7 +242,12 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
         # label ends with the floor (a faster ship that has overtaken is past and
         # clear ahead long before the 1500 m of a target not abaft the beam)
         floor_clear = floor_off and not again
-        if (std and not again) or clear_anyway or floor_clear:
+        # a head-on or give-way ship (committed manoeuvre) is past only once her CPA
+        # on the route resumed now is past too: else the turn back closes on her
+        # again and her CPA comes during the return
+        ahead = (s.manoeuvre == "committed" and i_again > 0
+                 and lab.situation in (Situation.HEAD_ON, Situation.CROSSING_GIVE_WAY))
+        if (std and not again and not ahead) or clear_anyway or floor_clear:
             lab.situation = Situation.SAFE
             lab.stand_on_free = False
             lab.floor = math.nan

@@ -156,9 +156,13 @@ class ScenarioPlanner:
         intercept it at ``settings.clear_intercept`` in open water; with one engaged,
         at ``max_intercept`` (the turn back is then part of the encounter), and so
         with a chart (a steeper cut back across confined waters: in ``chart_100`` it
-        raised the failed QPs from 88 to 125)."""
+        raised the failed QPs from 88 to 125). With ``manoeuvre = "committed"``
+        not while a target within ``action_range`` would be closing on that steeper
+        return (a ship just released, drawing clear of the held alteration, that the
+        steeper turn back would close again)."""
         configured = self.settings
-        if not self._engaged() and self.hazards is None:
+        if not self._engaged() and self.hazards is None \
+                and not self._closing_on_steep_return(own_state, target_rows):
             self.settings = self._clear_settings
         try:
             return self._plan(t, own_state, target_rows, configured)
@@ -248,6 +252,22 @@ class ScenarioPlanner:
                             cpu_time=time.process_time() - start_cpu)
         self.decisions.append(decision)
         return decision
+
+    def _closing_on_steep_return(self, own_state: FloatArray,
+                                 target_rows: FloatArray) -> bool:
+        """A target within ``action_range`` whose range closes on the return at
+        ``clear_intercept`` (committed manoeuvre only)."""
+        s = self.settings
+        rows = np.asarray(target_rows, dtype=float).reshape(-1, 5)
+        if s.manoeuvre != "committed" or rows.shape[0] == 0:
+            return False
+        here = np.asarray(own_state, dtype=float).reshape(-1)[:2]
+        chi = float(self.route.los_course(here[None, :], s.lookahead, s.clear_intercept)[0])
+        v_own = self.route_speed * np.array([math.cos(chi), math.sin(chi)])
+        rel = rows[:, 0:2] - here[None, :]
+        closing = np.einsum("ij,ij->i", rel, rows[:, 2:4] - v_own[None, :]) < 0.0
+        near = np.hypot(rel[:, 0], rel[:, 1]) <= s.action_range
+        return bool(np.any(closing & near))
 
     # -- steps --------------------------------------------------------------------------
     def _start(self, own_state: FloatArray) -> OwnStart:
