@@ -62,10 +62,15 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
                       b.nominal[first], margins)[inverse] + land
     rules = costs.colregs_penalty(geo, situations, [lab.stand_on_free for lab in labels],
                                   port_side, b.offsets, b.nominal, s)
-    dev = costs.deviation(b.offsets, b.factors, b.nominal, s) + costs.detour(pred, s, route)
+    # the committed manoeuvre is own ship's as the give-way ship (head-on,
+    # crossing, overtaking); with a stand-on ship in the encounter the earlier
+    # choice and cost, built with the rule-17 floors and releases, decide
+    committed = s.manoeuvre == "committed" and not any(situations[k].stand_on
+                                                       for k in engaged)
+    dev = costs.deviation(b.offsets, b.factors, b.nominal, s) + costs.detour(
+        pred, s, route, route_deviation=committed)
     trans = costs.transition(b.offsets, b.factors, current, b.nominal, s)
     total = risk + rules + dev + trans
-    committed = s.manoeuvre == "committed"
     if committed:
         # no parallel track: the alteration is held until past and clear, not
         # stepped back to the old heading beside the ships it was made for
@@ -94,7 +99,7 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
             # intentions (rules 15, 17(c))
             small &= ~((b.offsets == 0.0) & (b.factors <= 0.5) & (land == 0.0))
         total = np.where(small, np.inf, total)
-    if committed and any(labels[k].situation is Situation.CROSSING_STAND_ON
+    if s.manoeuvre == "committed" and any(labels[k].situation is Situation.CROSSING_STAND_ON
                          and port_side[k] for k in engaged):
         # rule 17(c): a stand-on ship never turns to port for a vessel on her own
         # port side, unless every other behaviour is predicted to collide

@@ -208,11 +208,12 @@ def deviation(offsets: FloatArray, factors: FloatArray, nominal: BoolArray,
     return np.asarray(course + w.speed * (1.0 - factors) + off_route, dtype=float)
 
 
-def detour(pred: Prediction, settings: PlannerSettings, route: Route) -> FloatArray:
+def detour(pred: Prediction, settings: PlannerSettings, route: Route,
+           route_deviation: bool = True) -> FloatArray:
     """Fraction of the horizon before the return to the route, weighted, plus the
     distance still off the route at the horizon's end and the largest distance off
-    it over the horizon (the route deviation, ``weights.route_deviation`` per km),
-    ``(B,)``.
+    it over the horizon (the route deviation, ``weights.route_deviation`` per km;
+    not with ``route_deviation`` False), ``(B,)``.
 
     The fraction saturates at 1 for a behaviour that never returns; the distance
     left does not: holding an alteration beside a ship that never draws clear (same
@@ -224,7 +225,7 @@ def detour(pred: Prediction, settings: PlannerSettings, route: Route) -> FloatAr
     fraction = np.minimum(pred.clear_step, steps) / steps
     left = np.abs(route.cross_track(pred.position[:, -1, :]))
     out = w.detour * fraction + w.off_route * left / 1000.0
-    if w.route_deviation > 0.0:
+    if route_deviation and w.route_deviation > 0.0:
         n_b, n_t = pred.position.shape[:2]
         off = np.abs(route.cross_track(pred.position.reshape(-1, 2))).reshape(n_b, n_t)
         out = out + w.route_deviation * off.max(axis=1) / 1000.0

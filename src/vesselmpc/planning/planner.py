@@ -91,6 +91,14 @@ class ScenarioPlanner:
         self.route = route
         self.route_speed = float(route_speed)
         self.settings = settings or PlannerSettings()
+        if hazards is not None and self.settings.manoeuvre == "committed":
+            # confined waters: a fairway is narrower than the passing distance of
+            # the committed manoeuvre; the earlier choice with pass_margin decides
+            # (docs/planning.md)
+            self.settings = dataclasses.replace(
+                self.settings, manoeuvre="eased",
+                give_way_pass_margin=min(self.settings.give_way_pass_margin,
+                                         self.settings.pass_margin))
         self.colregs = colregs or ColregsConfig()
         self.targets = list(targets)
         self.hazards = hazards

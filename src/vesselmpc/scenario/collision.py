@@ -78,7 +78,9 @@ class PlannerConfig(Strict):
     only when it no longer keeps the passing distance, a ship joins that it does not
     clear, or a ship's course or speed changes by more than ``change_course_deg`` /
     ``change_speed`` (m/s; the same thresholds tell whether a give-way ship has acted,
-    rule 17(a)(ii)); ``"eased"``: the earlier policy, a behaviour held ``hold_time``
+    rule 17(a)(ii)); with a chart the planner takes ``"eased"`` and ``pass_margin``
+    for every ship (a fairway is narrower than the passing distance); ``"eased"``:
+    the earlier policy, a behaviour held ``hold_time``
     s and then re-chosen (easing, the parallel track). With a chart, a behaviour
     other than the one held and the route is taken only if its path keeps
     ``land_hysteresis`` m more than the
