@@ -72,8 +72,14 @@ def test_multi_target_planned() -> None:
     assert np.array_equal(rec.situation, label_codes(history, [t.id for t in rec.targets],
                                                      rec.t))
     assert rec.nmpc_situation.shape == rec.situation.shape
-    assert labels["T3"] <= {"crossing_stand_on"}
+    # T3 (crossing from port on the route) may be labelled give-way late: the one
+    # alteration for T1 and T2, held until T2 (slow, crossing from starboard) is past,
+    # takes own ship 1.7 km east of her route, and T3 then crosses from starboard
+    assert labels["T3"] <= {"crossing_stand_on", "crossing_give_way"}
     assert s["first_course_change"] == "starboard"
+    # one course alteration for both, held until each is past (issue 27)
+    assert s["course_alterations"] == 1
+    assert [t["held"] for t in s["targets"][:2]] == [True, True]
     assert [t["passing_side"] for t in s["targets"][:2]] == ["port", "port"]
 
 

@@ -16,7 +16,7 @@ from vesselmpc.conventions import FloatArray, IntArray, wrap_angle
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
 from vesselmpc.planning.geometry_memo import take_rows
-from vesselmpc.planning.labels import Label, pass_margin
+from vesselmpc.planning.labels import Label, committed, pass_margin
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
@@ -57,7 +57,9 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     # it trusts the stand-on targets)
     _, first, inverse = np.unique(2 * paths + b.nominal, return_index=True,
                                   return_inverse=True)
-    margins = np.array([pass_margin(s, lab.situation) for lab in labels])
+    commit = committed(s, labels)
+    margins = np.array([pass_margin(s, lab.situation) if commit else s.pass_margin
+                        for lab in labels])
     risk = costs.risk(take_rows(geo, first), pred.t, s, trusted,
                       b.nominal[first], margins)[inverse] + land
     rules = costs.colregs_penalty(geo, situations, [lab.stand_on_free for lab in labels],
@@ -65,13 +67,11 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     # the committed manoeuvre is own ship's as the give-way ship (head-on,
     # crossing, overtaking); with a stand-on ship in the encounter the earlier
     # choice and cost, built with the rule-17 floors and releases, decide
-    committed = s.manoeuvre == "committed" and not any(situations[k].stand_on
-                                                       for k in engaged)
     dev = costs.deviation(b.offsets, b.factors, b.nominal, s) + costs.detour(
-        pred, s, route, route_deviation=committed)
+        pred, s, route, route_deviation=commit)
     trans = costs.transition(b.offsets, b.factors, current, b.nominal, s)
     total = risk + rules + dev + trans
-    if committed:
+    if commit:
         # no parallel track: the alteration is held until past and clear, not
         # stepped back to the old heading beside the ships it was made for
         total[b.parallel_index] = np.inf
@@ -124,7 +124,7 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         n = b.nominal_index
         wide = all(geo.min_distance[n, k] >= float(geo.contact[n, k, geo.cpa_index[n, k]])
                    + 2.0 * s.pass_margin for k in engaged)
-        if committed or not (wide and rules[n] == 0.0):
+        if commit or not (wide and rules[n] == 0.0):
             total[n] = np.inf
         if near_land and b.factors[current] < 1.0 and np.isfinite(total[current]):
             # near land a speed reduction (the action when the chart blocks the
@@ -142,7 +142,7 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
             total = np.where(faster & ~clear, np.inf, total)
     best = int(np.argmin(total))
     note = ""
-    if committed:
+    if commit:
         best, held, note = _committed(best, total, risk, pred, current, wrong_side,
                                       [ids[k] for k in changed], b, s,
                                       _keeps_passes(geo, current, engaged, margins))

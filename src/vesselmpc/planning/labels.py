@@ -66,6 +66,14 @@ def behaviour_changed(row: FloatArray, seen: tuple[float, float] | None,
     return bool(turned or abs(speed - seen[1]) > settings.change_speed)
 
 
+def committed(settings: PlannerSettings, labels: list[Label]) -> bool:
+    """The committed manoeuvre applies: ``manoeuvre = "committed"`` and no stand-on
+    ship engaged (with one, the earlier choice, built with the rule-17(c) floors and
+    releases, decides)."""
+    return settings.manoeuvre == "committed" and not any(
+        lab.situation.stand_on for lab in labels)
+
+
 def pass_margin(settings: PlannerSettings, situation: Situation) -> float:
     """The margin beyond the domains' contact distance the planner keeps from a target
     in ``situation``, m: ``give_way_pass_margin`` from a head-on ship or one own
@@ -143,6 +151,7 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
     # engages it (pass_margin)
     seen: dict[int, Situation] = {}
     margins: dict[int, float] = {}
+    commit = committed(s, labels)
     for k, lab in enumerate(labels):
         if lab.situation is Situation.SAFE:
             rel = rows[k, 0:2] - here
@@ -152,7 +161,7 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
             ref_bearing = wrap_angle(math.atan2(rel[1], rel[0]) - ref_heading)
             seen[k] = classify_geometry(ref_bearing, alpha, wrap_angle(course_t - ref_course),
                                         colregs)
-            margins[k] = pass_margin(s, seen[k])
+            margins[k] = pass_margin(s, seen[k]) if commit else s.pass_margin
     grouped = bool(engaged_before) or any(
         at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa, margin=margins[k])
         for k in seen)
@@ -205,7 +214,7 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
             lab.stand_on_free = (float(nominal.min_distance[0, k]) < contact + s.pass_margin
                                  and soon and (close_quarters or not acted))
         behind = abs(bearing) >= 0.5 * math.pi or rng >= 3.0 * s.release_range
-        kept = pass_margin(s, lab.situation)
+        kept = pass_margin(s, lab.situation) if commit else s.pass_margin
         # hysteresis: not while resuming the route (predicted without the
         # 17(c) floors) would bring it inside the preferred distance again
         # (the label would flicker, and every new stand-on label would move
@@ -245,7 +254,7 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
         # a head-on or give-way ship (committed manoeuvre) is past only once her CPA
         # on the route resumed now is past too: else the turn back closes on her
         # again and her CPA comes during the return
-        ahead = (s.manoeuvre == "committed" and i_again > 0
+        ahead = (commit and i_again > 0
                  and lab.situation in (Situation.HEAD_ON, Situation.CROSSING_GIVE_WAY))
         if (std and not again and not ahead) or clear_anyway or floor_clear:
             lab.situation = Situation.SAFE

@@ -35,6 +35,7 @@ from vesselmpc.planning.geometry_memo import GeometryMemo
 from vesselmpc.planning.labels import (
     Label,
     behaviour_changed,
+    committed,
     engaged_targets,
     motion,
     update_labels,
@@ -353,7 +354,7 @@ class ScenarioPlanner:
     def _cpa_past(self, engaged: list[int]) -> BoolArray:
         """``(K,)`` the engaged targets clear only once their CPA is past (head-on
         and give-way crossing ships, ``manoeuvre = "committed"``: :func:`simulate`)."""
-        if self.settings.manoeuvre != "committed":
+        if not committed(self.settings, self._labels):
             return np.zeros(len(engaged), dtype=bool)
         return np.array([self._labels[i].situation in (Situation.HEAD_ON,
                                                        Situation.CROSSING_GIVE_WAY)
