@@ -113,8 +113,8 @@ def test_an_alteration_waits_while_a_readily_apparent_one_would_pass_far_wider()
     # a head-on ship 580 s out: 30 deg now would pass about four times the passing
     # distance; the alteration comes later, but at least latest_action_tcpa before
     # the pass
-    s = PlannerSettings()
-    p = _planner()
+    s = PlannerSettings(latest_action_tcpa=320.0)
+    p = _planner(latest_action_tcpa=320.0)
     t, _x, _rows, decisions = _follow(p, _crossing(180.0, U, 600.0), 400.0)
     engaged = next(i for i, d in enumerate(decisions) if d.engaged)
     first = next(i for i, d in enumerate(decisions) if d.manoeuvring)

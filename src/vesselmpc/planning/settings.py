@@ -110,7 +110,11 @@ class PlannerSettings(Section, path="collision.planner"):
             head-on or give-way ship may wait (the route kept, the ship watched)
             while the least readily apparent one started now would pass more than
             ``STAND_BY_EXCESS`` times the passing distance, but not once the pass is
-            this close in time, s (rule 16: early; no bigger than needed).
+            this close in time, s (no bigger than needed). The default, 600 s, at or
+            beyond ``action_tcpa``, never waits: the alteration comes at the
+            engagement (rule 16, early; waiting until 320 s cost the rule-14 to -16
+            scores 0.03-0.16 on ``random_200`` runs 0-15 for 50 m of median Imazu
+            route deviation, docs/planning.md).
         min_give_way_offset: smallest first course offset while a crossing give-way or
             an overtaken target is engaged (readily apparent, rules 8(b), 16), rad.
         min_head_on_offset: the same for a head-on target (rule 14), rad.
@@ -165,7 +169,7 @@ class PlannerSettings(Section, path="collision.planner"):
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
     give_way_pass_margin: NonNegative = 400.0
-    latest_action_tcpa: NonNegative = 320.0
+    latest_action_tcpa: NonNegative = 600.0
     min_give_way_offset: NonNegative = math.radians(30.0)
     min_head_on_offset: NonNegative = math.radians(20.0)
     stand_on_action_tcpa: NonNegative = 240.0

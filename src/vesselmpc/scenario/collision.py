@@ -63,7 +63,8 @@ class PlannerConfig(Strict):
     gives way to in a crossing: the passing distance kept from it, and the one that
     makes the planner act) within ``action_tcpa`` s and ``action_range`` m (the
     alteration for such a ship may wait while a readily apparent one would pass much
-    wider, until ``latest_action_tcpa`` s before the pass); while one is,
+    wider, until ``latest_action_tcpa`` s before the pass; never at the default, 600 s);
+    while one is,
     every target whose pass does so within ``group_tcpa`` s (at any range) is engaged
     with it. Course alterations are at least ``min_give_way_offset_deg`` (crossing
     give-way, overtaking) and
@@ -102,7 +103,7 @@ class PlannerConfig(Strict):
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
     give_way_pass_margin: NonNegative = 400.0
-    latest_action_tcpa: NonNegative = 320.0
+    latest_action_tcpa: NonNegative = 600.0
     min_give_way_offset_deg: AlterationDeg = 30.0
     min_head_on_offset_deg: AlterationDeg = 20.0
     stand_on_action_tcpa: NonNegative = 240.0
