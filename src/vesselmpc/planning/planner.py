@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vesselmpc.charts.field import ObstacleField
-from vesselmpc.colav.colregs import ColregsConfig
+from vesselmpc.colav.colregs import ColregsConfig, Situation
 from vesselmpc.conventions import BoolArray, FloatArray, IntArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
@@ -32,7 +32,14 @@ from vesselmpc.planning.choice import choose, choose_idle
 from vesselmpc.planning.contact import DomainSet
 from vesselmpc.planning.decision import Decision, PlannedTrajectory
 from vesselmpc.planning.geometry_memo import GeometryMemo
-from vesselmpc.planning.labels import Label, engaged_targets, update_labels
+from vesselmpc.planning.labels import (
+    Label,
+    behaviour_changed,
+    committed,
+    engaged_targets,
+    motion,
+    update_labels,
+)
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction, ReturnMemo, select
 from vesselmpc.planning.prediction import simulate
 from vesselmpc.planning.received_routes import ReceivedRoutes
@@ -86,6 +93,14 @@ class ScenarioPlanner:
         self.route = route
         self.route_speed = float(route_speed)
         self.settings = settings or PlannerSettings()
+        if hazards is not None and self.settings.manoeuvre == "committed":
+            # confined waters: a fairway is narrower than the passing distance of
+            # the committed manoeuvre; the earlier choice with pass_margin decides
+            # (docs/planning.md)
+            self.settings = dataclasses.replace(
+                self.settings, manoeuvre="eased",
+                give_way_pass_margin=min(self.settings.give_way_pass_margin,
+                                         self.settings.pass_margin))
         self.colregs = colregs or ColregsConfig()
         self.targets = list(targets)
         self.hazards = hazards
@@ -115,6 +130,10 @@ class ScenarioPlanner:
         self._last_course: float | None = None
         self._fresh_give_way = False
         self._memo: ReturnMemo = {}
+        # the engaged targets' course and speed when the manoeuvre held was decided
+        # (or when they joined it): a change beyond the thresholds lets the
+        # committed manoeuvre be decided again
+        self._seen: dict[int, tuple[float, float]] = {}
         self._floors = StandOnFloors(route, self.route_speed, self.domains, self._labels,
                                      self.settings)
         self.decisions: list[Decision] = []
@@ -150,9 +169,13 @@ class ScenarioPlanner:
         intercept it at ``settings.clear_intercept`` in open water; with one engaged,
         at ``max_intercept`` (the turn back is then part of the encounter), and so
         with a chart (a steeper cut back across confined waters: in ``chart_100`` it
-        raised the failed QPs from 88 to 125)."""
+        raised the failed QPs from 88 to 125). With ``manoeuvre = "committed"``
+        not while a target within ``action_range`` would be closing on that steeper
+        return (a ship just released, drawing clear of the held alteration, that the
+        steeper turn back would close again)."""
         configured = self.settings
-        if not self._engaged() and self.hazards is None:
+        if not self._engaged() and self.hazards is None \
+                and not self._closing_on_steep_return(own_state, target_rows):
             self.settings = self._clear_settings
         try:
             return self._plan(t, own_state, target_rows, configured)
@@ -217,14 +240,18 @@ class ScenarioPlanner:
             choice, reason, total = choose_idle(land, behaviours=b, current=self._current,
                                                 settings=self.settings)
         else:
+            altered = [k for k in engaged
+                       if behaviour_changed(rows[k], self._seen.get(k), self.settings)]
             choice, reason, total = choose(
                 t, geo, pred, engaged, rows, start, land, geometry.last, behaviours=b,
                 labels=self._labels, ids=[tg.id for tg in self.targets],
                 current=self._current, since=self._since,
                 fresh_give_way=self._fresh_give_way, near_land=self.hazards is not None,
-                route=self.route, settings=self.settings)
+                route=self.route, settings=self.settings, changed=altered)
         if choice != self._current:
             self._since = t
+            self._seen = {}
+        self._seen = {k: self._seen.get(k) or motion(rows[k]) for k in engaged}
         self._current = choice
         traj = PlannedTrajectory(t=t + pred.t, north=pred.position[choice, :, 0].copy(),
                                  east=pred.position[choice, :, 1].copy(),
@@ -240,6 +267,22 @@ class ScenarioPlanner:
                             cpu_time=time.process_time() - start_cpu)
         self.decisions.append(decision)
         return decision
+
+    def _closing_on_steep_return(self, own_state: FloatArray,
+                                 target_rows: FloatArray) -> bool:
+        """A target within ``action_range`` whose range closes on the return at
+        ``clear_intercept`` (committed manoeuvre only)."""
+        s = self.settings
+        rows = np.asarray(target_rows, dtype=float).reshape(-1, 5)
+        if s.manoeuvre != "committed" or rows.shape[0] == 0:
+            return False
+        here = np.asarray(own_state, dtype=float).reshape(-1)[:2]
+        chi = float(self.route.los_course(here[None, :], s.lookahead, s.clear_intercept)[0])
+        v_own = self.route_speed * np.array([math.cos(chi), math.sin(chi)])
+        rel = rows[:, 0:2] - here[None, :]
+        closing = np.einsum("ij,ij->i", rel, rows[:, 2:4] - v_own[None, :]) < 0.0
+        near = np.hypot(rel[:, 0], rel[:, 1]) <= s.action_range
+        return bool(np.any(closing & near))
 
     # -- steps --------------------------------------------------------------------------
     def _start(self, own_state: FloatArray) -> OwnStart:
@@ -295,6 +338,7 @@ class ScenarioPlanner:
                          b.factors[hit], b.nominal[hit], hold, scen.position[hyp],
                          rows[owner, 2:4], release[owner], floors=floors[idx],
                          pass_astern=self._pass_astern(engaged)[idx],
+                         cpa_past=self._cpa_past(engaged)[idx],
                          floor_release=self._floors.release_range(engaged)[idx])
         land[hit] = costs.land_penalty(again, self.hazards, s, margin[hit])
         return land
@@ -312,6 +356,15 @@ class ScenarioPlanner:
         """``(K,)`` the engaged targets that also count as clear when the straight
         return passes astern of them (the stand-on ones, :func:`simulate`)."""
         return np.array([self._labels[i].situation.stand_on for i in engaged], dtype=bool)
+
+    def _cpa_past(self, engaged: list[int]) -> BoolArray:
+        """``(K,)`` the engaged targets clear only once their CPA is past (head-on
+        and give-way crossing ships, ``manoeuvre = "committed"``: :func:`simulate`)."""
+        if not committed(self.settings, self._labels):
+            return np.zeros(len(engaged), dtype=bool)
+        return np.array([self._labels[i].situation in (Situation.HEAD_ON,
+                                                       Situation.CROSSING_GIVE_WAY)
+                         for i in engaged], dtype=bool)
 
     def _simulate(self, start: OwnStart, hold: float, scen: TargetScenarios,
                   rows: FloatArray, release: FloatArray,
@@ -334,7 +387,8 @@ class ScenarioPlanner:
             free = np.arange(which.size) == which.size - 1
         return simulate(self.route, self.settings, start, self.route_speed, b.offsets[which],
                         b.factors[which], b.nominal[which], hold, tpos, tvel, rel_d,
-                        floors=floors, floor_exempt=free, pass_astern=astern, memo=self._memo)
+                        floors=floors, floor_exempt=free, pass_astern=astern,
+                        cpa_past=self._cpa_past(engaged)[idx], memo=self._memo)
 
     def _simulate_nominal(self, start: OwnStart, hold: float, scen: TargetScenarios,
                           rows: FloatArray, release: FloatArray
@@ -378,7 +432,8 @@ class ScenarioPlanner:
         pred = simulate(self.route, self.settings, start, self.route_speed, b.offsets[n],
                         b.factors[n], b.nominal[n], hold, scen.position[hyp],
                         rows[scen.owner[hyp], 2:4], release[scen.owner[hyp]],
-                        floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx])
+                        floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx],
+                        cpa_past=self._cpa_past(engaged)[idx])
         return self._geometry(pred, scen, rows)
 
 
