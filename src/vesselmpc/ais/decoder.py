@@ -38,6 +38,9 @@ from vesselmpc.ais.reports import (
 _SENTENCE = re.compile(r"^[!$][A-Z0-9]{2}[A-Z]{3},.*\*[0-9A-Fa-f]{2}$")
 _START = re.compile(r"\\|![A-Z0-9]{2}VD[MO],", re.IGNORECASE)
 _AIS_TYPES = ("VDM", "VDO")
+MAX_PENDING = 64
+"""Most multi-sentence messages assembled at once (a hostile stream cannot grow the
+table: the oldest open message is dropped, its fragments counted malformed)."""
 
 
 @dataclass
@@ -174,6 +177,9 @@ class AisDecoder:
             if pending is not None:  # a new message starts: the old one is lost
                 self.counts.malformed += len(pending.parts)
             self._pending[key] = _Pending([sentence])
+            if len(self._pending) > MAX_PENDING:
+                oldest = next(iter(self._pending))
+                self.counts.malformed += len(self._pending.pop(oldest).parts)
             return None
         if pending is None or sentence.frag_num != len(pending.parts) + 1:
             self.counts.malformed += 1 + (len(pending.parts) if pending else 0)

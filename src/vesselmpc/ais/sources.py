@@ -123,9 +123,12 @@ class AisFeed:
 
     @property
     def counts(self) -> AisCounts:
-        """Line counts; ``tracks``: the ships ever tracked (own ship excluded)."""
-        return dataclasses.replace(self.decoder.counts,
-                                   tracks=len(self.tracker.ever_tracked))
+        """Line counts; ``tracks``: the ships ever tracked (own ship excluded; with
+        a bounded table, the tracks started)."""
+        tracker = self.tracker
+        tracks = (len(tracker.ever_tracked) if tracker.config.max_tracks is None
+                  else tracker.stats.started)
+        return dataclasses.replace(self.decoder.counts, tracks=tracks)
 
 
 def read_nmea_file(path: str | Path, frame: LocalFrame | None = None,

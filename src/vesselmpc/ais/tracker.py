@@ -33,6 +33,8 @@ Rules (all thresholds in :class:`TrackerConfig`):
   old track was wrong) restart the track from the latest;
 - reports older than the track's last one (out of order) are ignored;
 - stale tracks (no report for ``stale_after`` s) are dropped;
+- a bounded table (``max_tracks``, the live runtime's): a new ship beyond it evicts
+  the track heard longest ago (counted), and the static data kept is bounded alike;
 - size: ``length = to_bow + to_stern``, ``beam = to_port + to_starboard`` (m); until
   static data arrives, ``default_length`` and ``default_beam``.
 """
@@ -76,6 +78,8 @@ class TrackerConfig:
         fit_tolerance: largest residual of a straight constant-speed fit, m.
         fit_min_reports: fewest positions (over at least ``fit_min_span`` s) a fit needs.
         fit_min_span: shortest time the fitted positions span, s.
+        max_tracks: most tracks (and static records) kept; None: unbounded (a
+            recording). With a bound the MMSIs ever tracked are counted, not kept.
     """
 
     stale_after: float = 180.0
@@ -90,6 +94,7 @@ class TrackerConfig:
     fit_tolerance: float = 2.0
     fit_min_reports: int = 3
     fit_min_span: float = 20.0
+    max_tracks: int | None = None
 
     def __post_init__(self) -> None:
         for name in ("stale_after", "max_speed", "gate", "gate_rate", "default_length",
@@ -101,6 +106,10 @@ class TrackerConfig:
                 or self.fit_window < 0:
             raise ConfigError("ais.fit_window", f"must be a non-negative number of s, got "
                               f"{self.fit_window!r}")
+        if self.max_tracks is not None and (not isinstance(self.max_tracks, int)
+                                            or self.max_tracks < 1):
+            raise ConfigError("ais.max_tracks", f"must be an integer >= 1, got "
+                              f"{self.max_tracks!r}")
         for name in ("reacquire", "fit_min_reports"):
             value = getattr(self, name)
             least = 1 if name == "reacquire" else 2
@@ -125,6 +134,10 @@ class TrackerStats:
     """Tracks forgotten after ``stale_after`` s without a report."""
     reacquired: int = 0
     """Tracks restarted at ``reacquire`` consistent rejected reports."""
+    started: int = 0
+    """Tracks started (a ship heard again after being dropped starts again)."""
+    evicted: int = 0
+    """Tracks dropped to keep the table within ``max_tracks``."""
 
 
 @dataclass
@@ -244,6 +257,12 @@ class AisTracker:
             to_port=_either(report.to_port, known.to_port if known else None),
             to_starboard=_either(report.to_starboard, known.to_starboard if known else None))
         self._static[report.mmsi] = merged
+        limit = self.config.max_tracks
+        if limit is not None and len(self._static) > limit:
+            for mmsi in [m for m in self._static if m not in self._tracks]:
+                if len(self._static) <= limit:
+                    break
+                del self._static[mmsi]  # oldest first: dicts keep insertion order
         track = self._tracks.get(report.mmsi)
         if track is not None:
             track.static = merged
@@ -277,8 +296,15 @@ class AisTracker:
             track = AisTrack(report.mmsi, fix, report.station_class,
                              self._static.get(report.mmsi),
                              history=[(fix.time, fix.antenna)])
+            limit = cfg.max_tracks
+            if limit is not None and len(self._tracks) >= limit:
+                oldest = min(self._tracks, key=lambda m: self._tracks[m].fix.time)
+                del self._tracks[oldest]
+                self.stats.evicted += 1
             self._tracks[report.mmsi] = track
-            self.ever_tracked.add(report.mmsi)
+            if limit is None:
+                self.ever_tracked.add(report.mmsi)
+            self.stats.started += 1
             self.stats.accepted += 1
             return
         if report.time < track.fix.time:
