@@ -14,7 +14,7 @@ from vesselmpc.errors import Terminated
 
 # Module names under vesselmpc.commands, in the order of the help text.
 COMMANDS = ["listing", "run", "demo", "bench", "experiment", "plot", "animate", "report",
-            "campaign", "ais", "replay", "chart"]
+            "campaign", "ais", "replay", "chart", "live", "sil"]
 
 
 def build_parser() -> argparse.ArgumentParser:

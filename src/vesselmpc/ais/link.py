@@ -53,6 +53,8 @@ Kinematics = Callable[[float], Sequence[float]]
 """``t`` (s) -> ``[north, east, v_north, v_east, heading]`` (m, m/s, rad)."""
 
 DEFAULT_EPOCH = 1715000040.0  # 2024-05-06T12:54:00Z: sim time 0 in UTC
+FIRST_MMSI = 257900001
+"""The MMSI of a scenario's first target (then one up per target)."""
 
 
 @dataclass(frozen=True)
@@ -86,7 +88,7 @@ class SimulatedTarget(Protocol):
     def kinematics(self, t: ArrayLike) -> FloatArray: ...
 
 
-def link_ships(targets: Sequence[SimulatedTarget], first_mmsi: int = 257900001,
+def link_ships(targets: Sequence[SimulatedTarget], first_mmsi: int = FIRST_MMSI,
                station_class: Literal["A", "B"] = "A",
                classes: Sequence[Literal["A", "B"] | None] | None = None) -> list[LinkShip]:
     """Transmitters for simulated targets, MMSIs numbered from ``first_mmsi``; each of
@@ -261,6 +263,18 @@ class AisLink:
             for report in self.feed.decoder.feed(item.line, received):
                 self.feed.tracker.update(dataclasses.replace(report, time=received)
                                          if isinstance(report, PositionReport) else report)
+
+    def transmit(self, t: float) -> list[str]:
+        """The sentences that reach a receiver up to sim time ``t`` (s), for a receiver
+        elsewhere (software in the loop): the reports due are made, impaired as
+        configured, and handed out instead of to this link's own feed."""
+        self._make(t)
+        self._made_until = max(self._made_until, t)
+        out = []
+        while self._queue and self._queue[0].arrival <= t + 1e-9:
+            out.append(heapq.heappop(self._queue).line)
+            self.stats.delivered += 1
+        return out
 
     def summary(self) -> dict[str, int]:
         """The receiver's line counts (``lines, decoded, bad_checksum, malformed,

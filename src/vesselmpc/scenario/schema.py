@@ -28,6 +28,7 @@ from vesselmpc.scenario.controller import ControllerConfig
 from vesselmpc.scenario.environment import EnvironmentConfig
 from vesselmpc.scenario.fields import Longitude
 from vesselmpc.scenario.geodetic import resolve_geodetic
+from vesselmpc.scenario.live import LiveConfig
 from vesselmpc.scenario.ships import (
     OwnShip,
     Plant,
@@ -93,6 +94,7 @@ class Scenario(Strict):
     targets: list[TargetConfig] = []
     target_link: TargetLinkConfig | None = None
     sensors: Sensors = Sensors()
+    live: LiveConfig | None = None
     published: Published = Published()
 
     @model_validator(mode="before")

@@ -18,6 +18,7 @@ from vesselmpc.conventions import FloatArray
 from vesselmpc.guidance import WaypointReference
 from vesselmpc.guidance.base import Reference
 from vesselmpc.models.parameters import VesselSpec
+from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
 from vesselmpc.planning.reference import PlannedReference, route_from_reference
 from vesselmpc.planning.route import Route
@@ -49,7 +50,12 @@ class PlanningSetup:
         the behaviour changed (a new manoeuvre: the NMPC should restart its iterate
         from it, :meth:`~vesselmpc.control.controller.NMPCController.
         restart_from_reference`)."""
-        decision = self.planner.plan(t, own_state, target_rows)
+        return self.apply(self.planner.plan(t, own_state, target_rows))
+
+    def apply(self, decision: Decision) -> bool:
+        """Hand ``decision``'s trajectory to the reference (a decision made here or by
+        a planner elsewhere, :mod:`vesselmpc.live.planner_process`); True when the
+        behaviour changed."""
         self.reference.set_plan(decision.trajectory)
         behaviour = (decision.course_offset, decision.speed_factor, decision.manoeuvring)
         changed = self._behaviour is not None and behaviour != self._behaviour

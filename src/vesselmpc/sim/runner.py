@@ -35,7 +35,9 @@ class Traffic(Protocol):
 
 
 @dataclass
-class _Log:
+class StepLog:
+    """The per-step and fine-grid lists of a run, as :func:`assemble_record` takes them."""
+
     t: list[float] = field(default_factory=list)
     x: list[FloatArray] = field(default_factory=list)
     x_ref: list[FloatArray] = field(default_factory=list)
@@ -117,7 +119,7 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
     envelope = scenario.controller.envelope
     tau_r_bounds = (description.limits.tau_r_min, description.limits.tau_r_max)
     n_steps = max(1, int(np.floor(scenario.scenario.duration / ts + 1e-9)))
-    log = _Log()
+    log = StepLog()
     for k in range(n_steps):
         t = sim.t
         x = sim.state.copy()
@@ -192,6 +194,30 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
         if progress is not None:
             progress(k + 1, n_steps)
 
+    # ONE label per target, the one that drove the decisions: the planner's in planned
+    # mode (the NMPC's own classifier, which sets its side constraints, is kept apart)
+    history = (planning.planner.history() if planning is not None
+               else {} if avoidance is None else avoidance.history())
+    return assemble_record(
+        scenario, backend_name, log, world, history, planned=planning is not None,
+        ais=None if link is None else link.summary(),
+        planner={} if planning is None else _planner_log(planning.planner),
+        chart={} if charted is None else {"obstacle_escape_steps": charted.escape_steps,
+                                          "obstacle_escape_stages": charted.escape_stages})
+
+
+def assemble_record(scenario: Scenario, backend_name: str, log: StepLog, world: Plant,
+                    history: dict[str, list[tuple[float, str]]], planned: bool,
+                    ais: dict[str, int] | None, planner: dict[str, Any],
+                    chart: dict[str, Any]) -> SimulationRecord:
+    """The record of a run from its step log and world (``vesselmpc run`` and
+    ``vesselmpc sil``): ``history`` the label per target (the planner's in planned
+    mode, which then gives the ``situation`` codes; else the NMPC's codes of the log)."""
+    sim = world.simulator
+    targets = world.targets
+    description = build.build_description(scenario)
+    ts = description.horizon.sample_time
+    n_steps = len(log.t)
     fine_t = np.concatenate(log.fine_t)
     own_domain = build.own_domain(scenario)
     targets_fine = (np.stack([tgt.kinematics(fine_t) for tgt in targets]) if targets
@@ -199,12 +225,8 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
     t_arr = np.array(log.t)
     limits = description.limits
     nmpc_codes = np.array(log.situation, dtype=np.int64).reshape(n_steps, len(targets))
-    # ONE label per target, the one that drove the decisions: the planner's in planned
-    # mode (the NMPC's own classifier, which sets its side constraints, is kept apart)
-    history = (planning.planner.history() if planning is not None
-               else {} if avoidance is None else avoidance.history())
-    codes = (nmpc_codes if planning is None
-             else label_codes(history, [tg.id for tg in targets], t_arr))
+    codes = (label_codes(history, [tg.id for tg in targets], t_arr) if planned
+             else nmpc_codes)
     return SimulationRecord(
         name=scenario.scenario.name, backend=backend_name,
         scenario=scenario.model_dump(mode="json"),
@@ -242,11 +264,10 @@ def run_scenario(scenario: Scenario, backend: str | None = None,
         situation_labels=list(SITUATION_LABELS),
         situation_history=history,
         safety_distance=0.0 if scenario.collision is None else scenario.collision.safety_distance,
-        ais=None if link is None else link.summary(),
-        planner={} if planning is None else _planner_log(planning.planner),
-        chart={} if charted is None else {"obstacle_escape_steps": charted.escape_steps,
-                                          "obstacle_escape_stages": charted.escape_stages},
+        ais=ais, planner=planner, chart=chart,
     )
+
+
 
 
 def _planner_log(planner: ScenarioPlanner) -> dict[str, Any]:

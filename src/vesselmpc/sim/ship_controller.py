@@ -9,7 +9,7 @@ so that an embedded controller built from a scenario acts as ``vesselmpc run`` d
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -25,6 +25,7 @@ from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.guidance.base import Reference
 from vesselmpc.planning.chart_slots import ChartSlots
+from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import PlannerTarget, ScenarioPlanner
 from vesselmpc.planning.slots import CollisionAvoidance
 from vesselmpc.scenario.chart import scenario_field
@@ -32,10 +33,21 @@ from vesselmpc.scenario.schema import Scenario
 from vesselmpc.scenario.vessels import own_vessel
 from vesselmpc.sim import build
 from vesselmpc.sim.planning_setup import PlanningSetup, build_planning
-from vesselmpc.sim.step_result import Counts, Plan, StepResult, StepStatus, frozen_array
+from vesselmpc.sim.step_result import (
+    Counts,
+    Plan,
+    StepResult,
+    StepStatus,
+    frozen_array,
+    status_of,
+)
 from vesselmpc.solver_output import capture_solver_output, count_messages
 
 _FAR = 1e6  # m: where the planner is told a target not heard (yet) is
+
+
+Decide = Callable[[float, FloatArray, FloatArray, ScenarioPlanner], "Decision | None"]
+"""A planner elsewhere: ``(t, measured, rows, planner) -> decision or None``."""
 
 
 class KnownTarget(Protocol):
@@ -121,6 +133,18 @@ class Controller:
         self._fine = observer if scenario.controller.observer.type == "continuous" else None
         self._last_command = np.zeros(2)
         self.steps = 0
+        self.decision: Decision | None = None
+        """The COLREGs planner's latest decision in use (planned mode)."""
+        self._decide: Decide | None = None
+
+    def plan_elsewhere(self, decide: Decide) -> None:
+        """Take the planner's decisions from ``decide(t, measured, rows, planner)``
+        (a planner in its own process, :mod:`vesselmpc.live.planner_process`): it gets
+        each step's planner input (``rows``: ``[north, east, v_north, v_east,
+        heading]`` per known target, ``planner``: the local planner, whose
+        ``targets`` lists them) and returns a decision that arrived since the last
+        step, or None (the last one stays in use)."""
+        self._decide = decide
 
     @property
     def sample_time(self) -> float:
@@ -146,7 +170,14 @@ class Controller:
             by_id = {tr.id: tr for tr in tracks}
             rows = np.array([_planner_row(by_id.get(tid), i)
                              for i, tid in enumerate(self._ids)]).reshape(len(self._ids), 5)
-            if self.planning.plan(t, measured, rows):
+            if self._decide is None:
+                changed = self.planning.plan(t, measured, rows)
+                self.decision = self.planning.planner.decisions[-1]
+            else:  # a planner elsewhere: its latest decision, never waiting for one
+                decision = self._decide(t, measured, rows, self.planning.planner)
+                changed = decision is not None and self.planning.apply(decision)
+                self.decision = decision or self.decision
+            if changed:
                 # a new manoeuvre: the NMPC's iterate starts from it (its hard domain
                 # rows are then linearised on the side the planner chose)
                 self.nmpc.restart_from_reference()
@@ -217,10 +248,7 @@ class Controller:
 
     def _result(self, control: ControlStep, printed: str) -> StepResult:
         sol = control.solution
-        status = (StepStatus.BOXED_IN if control.boxed_in
-                  else StepStatus.LAST_RESORT if control.last_resort
-                  else StepStatus.FALLBACK if control.fallback
-                  else StepStatus.RESCUED if control.rescued else StepStatus.OK)
+        status = status_of(control)
         message = sol.message
         if status is StepStatus.FALLBACK:
             message = f"solve failed ({sol.message}): the previous plan applied"
@@ -230,9 +258,8 @@ class Controller:
             message = "no plan keeps the hard constraints: the safe action applied"
         decision = route = None
         if self.planning is not None:
-            planner = self.planning.planner
-            decision = planner.decisions[-1] if planner.decisions else None
-            route = frozen_array(planner.route.waypoints)
+            decision = self.decision
+            route = frozen_array(self.planning.planner.route.waypoints)
         h = self.description.horizon
         plan = Plan(t=frozen_array(control.t + np.arange(h.steps + 1) * h.sample_time),
                     states=frozen_array(sol.X[:, :6]), inputs=frozen_array(sol.U),

@@ -12,6 +12,7 @@ from enum import StrEnum
 import numpy as np
 from numpy.typing import ArrayLike
 
+from vesselmpc.control.result import ControlStep
 from vesselmpc.conventions import FloatArray
 from vesselmpc.planning.decision import Decision
 
@@ -122,3 +123,11 @@ def frozen_array(values: ArrayLike) -> FloatArray:
     out = np.array(values, dtype=float)
     out.setflags(write=False)
     return out
+
+
+def status_of(control: ControlStep) -> StepStatus:
+    """How a controller step's command was obtained (the worst that applies)."""
+    return (StepStatus.BOXED_IN if control.boxed_in
+            else StepStatus.LAST_RESORT if control.last_resort
+            else StepStatus.FALLBACK if control.fallback
+            else StepStatus.RESCUED if control.rescued else StepStatus.OK)

@@ -1,0 +1,129 @@
+"""The COLREGs planner in its own process, so that the NMPC step never waits for it.
+
+The child builds the same planner as the controller's (:func:`vesselmpc.sim.
+planning_setup.build_planning` of the same scenario and known targets) and answers
+each request ``(t, own_state, rows, new_targets)`` with its decision. The parent
+sends a request only while the child is idle (the newest step's input; none queue
+up) and each step takes the decision that has arrived since, if any
+(:meth:`vesselmpc.sim.ship_controller.Controller.plan_elsewhere`): a decision made
+from step ``k``'s input is applied from the first step after it arrives. CasADi and
+the planner's numpy would share one interpreter lock in threads; a process shares
+nothing. The child ends when the parent closes the pipe or dies (end of file).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import time
+from collections.abc import Sequence
+from multiprocessing.connection import Connection
+from typing import Any
+
+from vesselmpc.conventions import FloatArray
+from vesselmpc.guidance.base import Reference
+from vesselmpc.planning.decision import Decision
+from vesselmpc.planning.planner import ScenarioPlanner
+from vesselmpc.scenario.schema import Scenario
+from vesselmpc.scenario.vessels import own_vessel
+from vesselmpc.sim import build
+from vesselmpc.sim.planning_setup import build_planning
+from vesselmpc.sim.ship_controller import KnownTarget
+
+
+NICE = 5
+"""The planner's niceness above the step's: on a busy machine the step goes first."""
+
+
+def _serve(conn: Connection, scenario: Scenario, known: Sequence[KnownTarget]) -> None:
+    with contextlib.suppress(OSError, AttributeError):
+        os.nice(NICE)
+    reference: Reference = build.build_reference(scenario)
+    setup = build_planning(scenario, own_vessel(scenario), reference, known)
+    if setup is None:
+        return
+    conn.send("ready")
+    while True:
+        try:
+            request = conn.recv()
+        except (EOFError, OSError):
+            return
+        if request is None:
+            return
+        t, own, rows, new = request
+        for target in new:
+            setup.planner.add_target(target)
+        try:
+            decision: Any = setup.planner.plan(t, own, rows)
+        except Exception as exc:  # reported to the parent, which keeps the last plan
+            decision = f"{type(exc).__name__}: {exc}"
+        setup.planner.decisions.clear()  # the parent keeps what it uses
+        conn.send(decision)
+
+
+class PlannerProcess:
+    """The planner's child process and the parent's side of it.
+
+    Args:
+        scenario: the controller's scenario.
+        known: the targets the planner knows from the start.
+        timeout: s to wait for the child to come up.
+    """
+
+    def __init__(self, scenario: Scenario, known: Sequence[KnownTarget],
+                 timeout: float = 60.0) -> None:
+        ctx = multiprocessing.get_context("spawn")
+        self._conn, child = ctx.Pipe()
+        self.process = ctx.Process(target=_serve, args=(child, scenario, list(known)),
+                                   name="vesselmpc-planner", daemon=True)
+        self.process.start()
+        child.close()
+        self._busy = False
+        self._sent_targets = len(known)
+        self.requests = 0
+        self.decisions = 0
+        self.errors: list[str] = []
+        self.wait_time = 0.0
+        """Parent-side time spent handing requests over and taking decisions, s."""
+        if not self._conn.poll(timeout) or self._conn.recv() != "ready":
+            self.close()
+            raise RuntimeError("the planner process did not start")
+
+    def decide(self, t: float, measured: FloatArray, rows: FloatArray,
+               planner: ScenarioPlanner) -> Decision | None:
+        """The decision that arrived since the last call (None: none), and a request
+        for this step's input if the child is idle; never blocks on the child."""
+        start = time.perf_counter()
+        latest: Decision | None = None
+        while self._conn.poll():
+            answer = self._conn.recv()
+            self._busy = False
+            if isinstance(answer, Decision):
+                latest = answer
+                self.decisions += 1
+            else:
+                self.errors.append(str(answer))
+        if not self._busy:
+            new = planner.targets[self._sent_targets:]
+            self._sent_targets = len(planner.targets)
+            self._conn.send((t, measured.copy(), rows.copy(), new))
+            self._busy = True
+            self.requests += 1
+        self.wait_time += time.perf_counter() - start
+        return latest
+
+    def close(self) -> None:
+        """Stop the child (asked, then terminated, then killed) and reap it."""
+        try:
+            self._conn.send(None)
+        except OSError:
+            pass
+        self._conn.close()
+        self.process.join(2.0)
+        if self.process.is_alive():
+            self.process.terminate()
+            self.process.join(2.0)
+        if self.process.is_alive():
+            self.process.kill()
+            self.process.join()

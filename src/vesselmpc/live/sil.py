@@ -1,0 +1,239 @@
+"""``vesselmpc sil``: software in the loop over localhost sockets.
+
+This process simulates the scenario's world (:class:`vesselmpc.sim.world.Plant`: the
+own ship's plant, its environment and the targets) on a clock ``time_factor`` times
+the wall clock, and ``vesselmpc live`` of the same scenario runs as a child process
+(its own planner process under it). Every ``SENSOR_INTERVAL`` s the simulator sends
+the own ship's sensor sentences (:mod:`vesselmpc.nmea.sensors_out`, GNSS time = the
+AIS link's epoch + sim time) and the AIS sentences due (the targets as AIVDM through
+:class:`vesselmpc.ais.link.AisLink`, encoded by pyais, impaired as the scenario's
+``[target_link]`` says) to the child's input; it applies each ``$PVMC,CMD`` from the
+child's output from the next plant step (``plant.dt``) on. Before the clock starts
+it sends the first sentences and waits for the first command. At the end the child
+gets SIGINT; its ``steps.jsonl`` and the simulator's fine grid make the run's
+record (:func:`vesselmpc.sim.runner.assemble_record`), summarised by
+:func:`vesselmpc.evaluation.summary.run_summary` as ``vesselmpc run`` is.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vesselmpc.ais.link import AisLink, LinkConfig, link_ships
+from vesselmpc.errors import ConfigError, VesselMPCError
+from vesselmpc.live.sockets import SentenceLog
+from vesselmpc.live.sil_record import sil_record
+from vesselmpc.nmea.orders import Command, parse_command
+from vesselmpc.nmea.sensors_out import sensor_sentences
+from vesselmpc.scenario.loader import load_scenario
+from vesselmpc.sim.recording import SimulationRecord
+from vesselmpc.sim.world import Plant
+
+SENSOR_INTERVAL = 1.0
+"""s (sim) between the own ship's sensor sentences (a 1 Hz GNSS receiver)."""
+READY_TIMEOUT = 900.0
+"""s (wall) the child may take to come up (acados generates its solver once)."""
+STOP_TIMEOUT = 60.0
+"""s (wall) the child may take to stop after SIGINT."""
+
+
+def _free_port(kind: int) -> int:
+    with socket.socket(socket.AF_INET, kind) as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+class _Link:
+    """The simulator's two sockets to the child: sentences out, commands in."""
+
+    def __init__(self, transport: str) -> None:
+        self.transport = transport
+        self.in_port = _free_port(socket.SOCK_STREAM if transport == "tcp" else socket.SOCK_DGRAM)
+        self.out_port = _free_port(socket.SOCK_STREAM if transport == "tcp" else socket.SOCK_DGRAM)
+        self._send: socket.socket | None = None
+        self._recv: socket.socket | None = None
+        self._buffer = b""
+        if transport == "udp":
+            self._send = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            self._recv = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            self._recv.bind(("127.0.0.1", self.out_port))
+            self._recv.setblocking(False)
+
+    def endpoints(self) -> tuple[str, str]:
+        """The child's ``live.inputs`` and ``live.outputs``."""
+        if self.transport == "udp":
+            return f"udp://127.0.0.1:{self.in_port}", f"udp://127.0.0.1:{self.out_port}"
+        return (f"tcp-server://127.0.0.1:{self.in_port}",
+                f"tcp-server://127.0.0.1:{self.out_port}")
+
+    def connect(self) -> None:
+        """TCP: connect to the child's two servers (it listens once it is up)."""
+        if self.transport != "tcp":
+            return
+        self._send = socket.create_connection(("127.0.0.1", self.in_port), timeout=5.0)
+        self._recv = socket.create_connection(("127.0.0.1", self.out_port), timeout=5.0)
+        self._recv.setblocking(False)
+
+    def send(self, lines: Sequence[str]) -> None:
+        if not lines or self._send is None:
+            return
+        data = "".join(f"{line}\r\n" for line in lines).encode("ascii")
+        if self.transport == "udp":
+            self._send.sendto(data, ("127.0.0.1", self.in_port))
+        else:
+            self._send.sendall(data)
+
+    def received(self) -> list[str]:
+        """Every line that has arrived (never blocks)."""
+        if self._recv is None:
+            return []
+        while True:
+            try:
+                data = self._recv.recv(65535)
+            except (BlockingIOError, InterruptedError):
+                break
+            if not data:
+                break
+            self._buffer += data if data.endswith(b"\n") or self.transport == "tcp" \
+                else data + b"\n"
+        *lines, self._buffer = self._buffer.split(b"\n")
+        return [line.decode("ascii", "replace").strip() for line in lines if line.strip()]
+
+    def close(self) -> None:
+        for sock in (self._send, self._recv):
+            if sock is not None:
+                sock.close()
+
+
+def _wait_ready(child: subprocess.Popen[bytes], stderr: Path) -> None:
+    end = time.monotonic() + READY_TIMEOUT
+    while time.monotonic() < end:
+        text = stderr.read_text(errors="replace") if stderr.exists() else ""
+        if "listening on" in text:
+            return
+        if child.poll() is not None:
+            lines = [ln for ln in text.splitlines() if ln.startswith("error:")]
+            raise VesselMPCError(lines[-1].removeprefix("error: ") if lines else
+                                 f"vesselmpc live ended with {child.returncode}: {text[-400:]}")
+        time.sleep(0.05)
+    raise VesselMPCError("vesselmpc live did not come up")
+
+
+def _stop(child: subprocess.Popen[bytes]) -> int:
+    """SIGINT, then wait; kill if it hangs (counted as a failure by the caller)."""
+    if child.poll() is None:
+        child.send_signal(signal.SIGINT)
+    try:
+        return child.wait(STOP_TIMEOUT)
+    except subprocess.TimeoutExpired:
+        child.kill()
+        child.wait()
+        return -9
+
+
+def run_sil(source: str | Path, overrides: Sequence[str], time_factor: float, run_dir: Path,
+            backend: str | None = None, transport: str = "udp") -> tuple[SimulationRecord,
+                                                                          dict[str, Any]]:
+    """Simulate ``source`` with ``vesselmpc live`` in the loop; the record and the
+    child's summary (its ``summary.json``)."""
+    scenario = load_scenario(source, overrides)
+    if time_factor <= 0.0 or not np.isfinite(time_factor):
+        raise ConfigError("--time-factor", f"must be a positive number, got {time_factor!r}")
+    world = Plant(scenario, backend)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    link = _Link(transport)
+    inputs, outputs = link.endpoints()
+    live_dir = run_dir / "live"
+    cmd = [sys.executable, "-m", "vesselmpc", "live", str(source), "--out", str(live_dir),
+           "--time-factor", repr(time_factor), "--json"]
+    for item in (*overrides, f'live.inputs=["{inputs}"]', f'live.outputs=["{outputs}"]'):
+        cmd += ["--set", item]
+    if backend is not None:
+        cmd += ["--backend", backend]
+    stderr = run_dir / "live_stderr.log"
+    log = SentenceLog(run_dir / "sil_nmea.log")
+    with stderr.open("wb") as err, (run_dir / "live_stdout.json").open("wb") as out:
+        child = subprocess.Popen(cmd, stdout=out, stderr=err, stdin=subprocess.DEVNULL,
+                                 env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    try:
+        _wait_ready(child, stderr)
+        link.connect()
+        log_fine = _simulate(scenario, world, link, log, time_factor)
+    finally:
+        code = _stop(child)
+        link.close()
+        log.close()
+    if code not in (0, 130):
+        raise VesselMPCError(f"vesselmpc live ended with {code} (see {stderr})")
+    rows = [json.loads(line) for line in (live_dir / "steps.jsonl").read_text().splitlines()]
+    planner = json.loads((live_dir / "planner.json").read_text())
+    summary = json.loads((live_dir / "summary.json").read_text())
+    record = sil_record(scenario, world, rows, log_fine, planner,
+                        backend or scenario.controller.backend)
+    return record, summary
+
+
+def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
+              time_factor: float) -> dict[str, list[Any]]:
+    """The paced loop; the fine grid (``t``, ``x``, ``tau``, ``w`` segments)."""
+    frame = scenario.frame()
+    cfg = scenario.target_link
+    ais = AisLink(frame, link_ships(world.targets, classes=[t.ais_class for t in
+                                                            scenario.targets]),
+                  cfg.build() if cfg is not None else LinkConfig())
+    epoch = ais.config.epoch
+    dt = world.simulator.dt
+    n_fine = max(1, round(scenario.scenario.duration / dt))
+    every = max(1, round(SENSOR_INTERVAL / dt))
+    fine: dict[str, list[Any]] = {"t": [], "x": [], "tau": [], "w": []}
+    tau = np.zeros(2)
+    last_step = -1
+
+    def sentences(t: float) -> None:
+        lines = sensor_sentences(frame, world.state, (epoch + t) % 86400.0)
+        lines += ais.transmit(t)
+        link.send(lines)
+        log.write(">", lines, time.monotonic())
+
+    def commands() -> None:
+        nonlocal tau, last_step
+        for line in link.received():
+            log.write("<", [line], time.monotonic())
+            got: Command | None = parse_command(line)
+            if got is not None and got.step >= last_step:
+                last_step = got.step
+                tau = np.array([got.tau_u, got.tau_r])
+
+    sentences(0.0)
+    end = time.monotonic() + READY_TIMEOUT
+    while last_step < 0 and time.monotonic() < end:
+        time.sleep(0.002)
+        commands()
+    if last_step < 0:
+        raise VesselMPCError("vesselmpc live sent no command")
+    start = time.monotonic()
+    for i in range(n_fine):
+        t = i * dt
+        if i > 0 and i % every == 0:
+            sentences(t)
+        commands()
+        segment = world.advance(tau, dt)
+        last = i == n_fine - 1
+        for key in fine:
+            values = getattr(segment, key)
+            fine[key].append(values if last else values[:-1])
+        pause = start + (t + dt) / time_factor - time.monotonic()
+        if pause > 0.0:
+            time.sleep(pause)
+    return fine
