@@ -12,7 +12,10 @@ Timing: a step waits for the position fix of its own time (GNSS time ``t_k``), a
 most until ``t_k`` plus half the deadline on the live clock, then dead-reckons the
 last one; its latency is from the arrival of the fix it used to its command leaving
 the last socket. A step's deadline is ``live.deadline`` after the arrival of its
-fix (``t_k + live.deadline`` on the live clock without it):
+fix (``t_k + live.deadline`` on the live clock without it), except for the first
+step of a run, the solver's cold start with its warm-up iterations (as
+``controller.step_budget_ms`` leaves it out; its figures are reported apart, as
+``first_step_ms`` in ``vesselmpc run``):
 a watchdog sends the last valid plan's input one sample on (``$PVMC,CMD`` code
 ``F``) when the step has not answered by then; every step whose command leaves
 after its deadline is a deadline miss, counted and logged, and so is every step
@@ -130,6 +133,8 @@ class LiveRuntime:
         self.latencies: deque[float] = deque(maxlen=LATENCY_SAMPLES)
         self.step_times: deque[float] = deque(maxlen=LATENCY_SAMPLES)
         self.max_latency = 0.0
+        self.first_step: dict[str, float | None] = {}
+        """The first step's latency and step time, ms (the cold start)."""
         self.counts = {"steps": 0, "deadline_misses": 0, "skipped_steps": 0,
                        "late_fallbacks": 0, "fail_safe_steps": 0, "dead_reckoning_steps": 0,
                        "refused_states": 0, "before_start": 0}
@@ -268,11 +273,15 @@ class LiveRuntime:
         deadline = self.clock.wall_at(t + self.cfg.deadline)
         if fix_t >= t - FIX_TOLERANCE:
             deadline = fix_wall + self.cfg.deadline / self.clock.time_factor
+        warm_up = self.counts["steps"] == 0  # the cold start, before the loop runs
+        if warm_up:
+            deadline = math.inf
         fired = threading.Event()
-        watchdog = threading.Timer(max(0.0, deadline - time.monotonic()), self._late,
-                                   args=(k, t, fired))
+        watchdog = threading.Timer(max(0.0, min(deadline - time.monotonic(), 1e6)),
+                                   self._late, args=(k, t, fired))
         watchdog.daemon = True
-        watchdog.start()
+        if not warm_up:
+            watchdog.start()
         state, age, fix_wall, tracks = self._snapshot(t)
         control: ControlStep | None = None
         status = "fail_safe"
@@ -325,10 +334,13 @@ class LiveRuntime:
         self._targets = len(tracks)
         latency = sent - fix_wall
         self._last_latency = latency
-        if state is not None and age <= self.cfg.fix_timeout:
+        if warm_up:
+            self.first_step = {"latency_ms": latency * 1e3, "step_ms": None if control is None
+                               else control.step_time * 1e3}
+        elif state is not None and age <= self.cfg.fix_timeout:
             self.latencies.append(latency)
             self.max_latency = max(self.max_latency, latency)
-        if control is not None:
+        if control is not None and not warm_up:
             self.step_times.append(control.step_time)
         self._record(k, t, state, tau, status, control, latency, late or fired.is_set())
         self._status(t)
@@ -405,6 +417,7 @@ class LiveRuntime:
                 "latency_ms": {**percentiles_ms(self.latencies), "max": self.max_latency * 1e3
                                if self.latencies else None},
                 "step_ms": percentiles_ms(self.step_times),
+                "first_step": dict(self.first_step),
                 "inputs": {**reader.counts.as_dict(), "dropped": self.inputs.counts.dropped,
                            "connections": self.inputs.counts.connections,
                            "refused": self.inputs.counts.refused},
