@@ -5,8 +5,8 @@ from __future__ import annotations
 import socket
 
 import pytest
-
 from tests.cli_checks import error_line
+
 from vesselmpc.cli import main
 
 

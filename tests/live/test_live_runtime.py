@@ -191,7 +191,7 @@ def test_sigint_stops_live_cleanly_with_its_planner(tmp_path: Path) -> None:
             child.kill()
     assert child.returncode == 0, err
     assert b"Traceback" not in err
-    gone, alive = psutil.wait_procs(family, timeout=10)
+    _, alive = psutil.wait_procs(family, timeout=10)
     assert not alive
     summary = json.loads(out)
     assert summary["steps"] >= 1

@@ -31,7 +31,6 @@ from vesselmpc.sim import build
 from vesselmpc.sim.planning_setup import build_planning
 from vesselmpc.sim.ship_controller import KnownTarget
 
-
 NICE = 5
 """The planner's niceness above the step's: on a busy machine the step goes first."""
 
@@ -115,10 +114,8 @@ class PlannerProcess:
 
     def close(self) -> None:
         """Stop the child (asked, then terminated, then killed) and reap it."""
-        try:
+        with contextlib.suppress(OSError):
             self._conn.send(None)
-        except OSError:
-            pass
         self._conn.close()
         self.process.join(2.0)
         if self.process.is_alive():

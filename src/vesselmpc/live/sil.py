@@ -32,8 +32,8 @@ import numpy as np
 
 from vesselmpc.ais.link import AisLink, LinkConfig, link_ships
 from vesselmpc.errors import ConfigError, VesselMPCError
-from vesselmpc.live.sockets import SentenceLog
 from vesselmpc.live.sil_record import sil_record
+from vesselmpc.live.sockets import SentenceLog
 from vesselmpc.nmea.orders import Command, parse_command
 from vesselmpc.nmea.sensors_out import sensor_sentences
 from vesselmpc.scenario.loader import load_scenario
@@ -230,9 +230,9 @@ def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
         commands()
         segment = world.advance(tau, dt)
         last = i == n_fine - 1
-        for key in fine:
+        for key, kept in fine.items():
             values = getattr(segment, key)
-            fine[key].append(values if last else values[:-1])
+            kept.append(values if last else values[:-1])
         pause = start + (t + dt) / time_factor - time.monotonic()
         if pause > 0.0:
             time.sleep(pause)
