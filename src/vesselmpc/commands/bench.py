@@ -1,11 +1,20 @@
 """``vesselmpc bench``: the benchmarks (tracking by default, collision, scale, planner,
-charts, slots, geometry)."""
+charts, slots, geometry, live)."""
 
 from __future__ import annotations
 
 import argparse
 
-from vesselmpc.benchmarks import charts, collision, geometry, planner, scale, slot_fill, tracking
+from vesselmpc.benchmarks import (
+    charts,
+    collision,
+    geometry,
+    live,
+    planner,
+    scale,
+    slot_fill,
+    tracking,
+)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -23,6 +32,8 @@ def _run(args: argparse.Namespace) -> int:
         return slot_fill.main_from_args(args)
     if args.suite == "geometry":
         return geometry.main_from_args(args)
+    if args.suite == "live":
+        return live.main_from_args(args)
     return tracking.main_from_args(args)
 
 
@@ -30,10 +41,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser = subparsers.add_parser(
         "bench", help="time the controllers: tracking (acados vs IPOPT), collision avoidance "
         "(1 or 10 targets; 1 to 30: scale), the COLREGs planner, the chart (0 to 100 "
-        "polygons against open sea), the chart's slot fill alone (slots) or the domain "
-        "geometry (geometry)")
+        "polygons against open sea), the chart's slot fill alone (slots), the domain "
+        "geometry (geometry) or the live runtime's fix-to-command latency (live)")
     parser.add_argument("--suite", choices=["tracking", "collision", "scale", "planner",
-                                            "charts", "slots", "geometry"],
+                                            "charts", "slots", "geometry", "live"],
                         default="tracking")
     tracking.add_arguments(parser)
     parser.add_argument("--domain", action="append", choices=["circle", "ellipse"],
@@ -43,4 +54,5 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     scale.add_arguments(parser)
     charts.add_arguments(parser)
     geometry.add_arguments(parser)
+    live.add_arguments(parser)
     parser.set_defaults(func=_run)

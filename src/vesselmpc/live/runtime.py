@@ -269,6 +269,7 @@ class LiveRuntime:
         return out
 
     def _step(self, k: int, t: float) -> None:
+        begun = time.monotonic()
         fix_t, fix_wall = self._fix_done
         deadline = self.clock.wall_at(t + self.cfg.deadline)
         if fix_t >= t - FIX_TOLERANCE:
@@ -342,7 +343,8 @@ class LiveRuntime:
             self.max_latency = max(self.max_latency, latency)
         if control is not None and not warm_up:
             self.step_times.append(control.step_time)
-        self._record(k, t, state, tau, status, control, latency, late or fired.is_set())
+        self._record(k, t, state, tau, status, control, latency, late or fired.is_set(),
+                     begun - fix_wall)
         self._status(t)
 
     def _take(self, decision: Decision) -> None:
@@ -376,9 +378,12 @@ class LiveRuntime:
         self.counts["late_fallbacks"] += 1
 
     def _record(self, k: int, t: float, state: FloatArray | None, tau: FloatArray,
-                status: str, control: ControlStep | None, latency: float, late: bool) -> None:
+                status: str, control: ControlStep | None, latency: float, late: bool,
+                wake: float) -> None:
+        """One line of ``steps.jsonl``; ``latency`` (fix arrival to command sent) and
+        ``wake`` (fix arrival to the step's start) in s."""
         row: dict[str, Any] = {"k": k, "t": t, "status": status, "tau": [float(v) for v in tau],
-                               "latency": latency, "late": late,
+                               "latency": latency, "wake": wake, "late": late,
                                "x": None if state is None else state.tolist(),
                                "x_ref": self.ctl.reference.states(np.array([t]))[0].tolist()}
         if control is not None:
