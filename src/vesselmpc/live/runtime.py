@@ -57,7 +57,7 @@ from vesselmpc.live.planner_process import PlannerProcess
 from vesselmpc.live.sockets import LineInputs, LineOutputs, SentenceLog
 from vesselmpc.models.vessel import VesselModel
 from vesselmpc.nmea import orders
-from vesselmpc.nmea.reader import NmeaReader
+from vesselmpc.nmea.reader import MAX_LINE, NmeaReader
 from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.route import Route
 from vesselmpc.scenario.live import LiveConfig
@@ -111,6 +111,7 @@ class LiveRuntime:
         self._fix_done: tuple[float, float] = (-math.inf, 0.0)
         """Live time and arrival (``time.monotonic()``) of the last fix read whole."""
         self.outputs = LineOutputs(self.cfg.outputs)
+        self.forward = LineOutputs(self.cfg.forward)
         self.log = SentenceLog(run_dir / "nmea.log")
         self._events: TextIO = (run_dir / "live.log").open("a", encoding="utf-8")
         self._steps: TextIO = (run_dir / "steps.jsonl").open("a", encoding="utf-8")
@@ -179,6 +180,8 @@ class LiveRuntime:
                         self._started()
                     self._new_fix = True
         self.log.write("<", [line], wall)
+        if self.cfg.forward and len(line) <= MAX_LINE and line.isascii():
+            self.forward.send([line.decode("ascii").rstrip()])
 
     def _batch_done(self) -> None:
         """The sentences read together are in: a new fix wakes the step loop."""
@@ -451,6 +454,7 @@ class LiveRuntime:
             {"labels": self.labels, "decisions": self.decision_changes}, indent=1))
         self.event("stopped")
         self.outputs.close()
+        self.forward.close()
         self.log.close()
         self._steps.close()
         self._events.close()

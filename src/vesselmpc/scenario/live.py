@@ -39,7 +39,9 @@ class LiveConfig(Strict):
     """``vesselmpc live``: where the sentences come from and go, and the timing and
     fault rules.
 
-    ``inputs``/``outputs``: endpoint URLs (the module docstring). ``deadline``: a step's
+    ``inputs``/``outputs``: endpoint URLs (the module docstring); ``forward``:
+    endpoints that get a copy of every line read (a chart plotter such as OpenCPN
+    then shows the own ship and the AIS targets beside the controller's output). ``deadline``: a step's
     command must leave within this time of the step's time (s); past it the last
     valid plan's input one sample on goes out and the miss is counted.
     ``fix_timeout``: no position fix for this long (s) raises the sensor-lost alarm
@@ -61,6 +63,7 @@ class LiveConfig(Strict):
 
     inputs: list[str] = ["udp://0.0.0.0:10110"]
     outputs: list[str] = ["udp://127.0.0.1:10111"]
+    forward: list[str] = []
     deadline: Positive = 1.0
     fix_timeout: Positive = 3.0
     dead_reckoning: Positive = 30.0
@@ -76,7 +79,7 @@ class LiveConfig(Strict):
     first_mmsi: Annotated[int, Field(ge=0, le=999_999_999)] = FIRST_MMSI
     own_mmsi: Annotated[int, Field(ge=0, le=999_999_999)] | None = None
 
-    @field_validator("inputs", "outputs")
+    @field_validator("inputs", "outputs", "forward")
     @classmethod
     def _endpoints(cls, value: list[str]) -> list[str]:
         for text in value:
