@@ -132,10 +132,10 @@ def _field(data: list[str], i: int) -> str:
     return data[i] if i < len(data) else ""
 
 
-def _gga(sensors: OwnShipSensors, data: list[str], t: float, wall: float) -> bool:
-    if _field(data, 5) in ("", "0"):
-        return False
-    pos = parse_lat_lon(_field(data, 1), _field(data, 2), _field(data, 3), _field(data, 4))
+def _gnss_fix(sensors: OwnShipSensors, data: list[str], first: int, t: float,
+              wall: float) -> bool:
+    """A GNSS position (lat/lon in fields ``first`` to ``first + 3``, UTC in 0)."""
+    pos = parse_lat_lon(*(_field(data, i) for i in range(first, first + 4)))
     if pos is None:
         return False
     sensors.gnss = True
@@ -143,14 +143,13 @@ def _gga(sensors: OwnShipSensors, data: list[str], t: float, wall: float) -> boo
     return True
 
 
+def _gga(sensors: OwnShipSensors, data: list[str], t: float, wall: float) -> bool:
+    return _field(data, 5) not in ("", "0") and _gnss_fix(sensors, data, 1, t, wall)
+
+
 def _rmc(sensors: OwnShipSensors, data: list[str], t: float, wall: float) -> bool:
-    if _field(data, 1) != "A":
+    if _field(data, 1) != "A" or not _gnss_fix(sensors, data, 2, t, wall):
         return False
-    pos = parse_lat_lon(_field(data, 2), _field(data, 3), _field(data, 4), _field(data, 5))
-    if pos is None:
-        return False
-    sensors.gnss = True
-    sensors._fix(*pos, t, wall, parse_utc(_field(data, 0)))
     return _speed_course(sensors, _field(data, 6), _field(data, 7), t, required=False)
 
 

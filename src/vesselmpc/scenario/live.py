@@ -41,9 +41,10 @@ class LiveConfig(Strict):
 
     ``inputs``/``outputs``: endpoint URLs (the module docstring); ``forward``:
     endpoints that get a copy of every line read (a chart plotter such as OpenCPN
-    then shows the own ship and the AIS targets beside the controller's output). ``deadline``: a step's
-    command must leave within this time of the step's time (s); past it the last
-    valid plan's input one sample on goes out and the miss is counted.
+    then shows the own ship and the AIS targets beside the controller's output).
+    ``deadline``: a step's command must leave within this time (s) of its fix's
+    arrival; past it the last valid plan's input one sample on goes out and the miss
+    is counted.
     ``fix_timeout``: no position fix for this long (s) raises the sensor-lost alarm
     and the state is dead-reckoned; ``dead_reckoning``: for at most this long (s),
     then the fail-safe (``controller.safe_action``) with its alarm, until fixes
