@@ -2,11 +2,15 @@
 
 The child builds the same planner as the controller's (:func:`vesselmpc.sim.
 planning_setup.build_planning` of the same scenario and known targets) and answers
-each request ``(t, own_state, rows, new_targets)`` with its decision. The parent
-sends a request only while the child is idle (the newest step's input; none queue
-up) and each step takes the decision that has arrived since, if any
-(:meth:`vesselmpc.sim.ship_controller.Controller.plan_elsewhere`): a decision made
-from step ``k``'s input is applied from the first step after it arrives. CasADi and
+each request ``(t, own_state, rows, new_targets)`` with its decision. The planner
+plans one sample ahead: once step ``k``'s command has left, the parent asks (if the
+child is idle; requests never queue up) for the decision at ``t_{k+1}`` from the own
+state the NMPC predicts then and the targets moved on at their velocities
+(:meth:`PlannerProcess.ahead`), and step ``k + 1`` takes the decision that has
+arrived by then, if any, else keeps the last
+(:meth:`vesselmpc.sim.ship_controller.Controller.plan_elsewhere`). So a decision
+steers from the step it was made for, as in ``vesselmpc run``, unless the planner
+took longer than a sample. CasADi and
 the planner's numpy would share one interpreter lock in threads; a process shares
 nothing. The child ends when the parent closes the pipe or dies (end of file).
 """
@@ -79,6 +83,9 @@ class PlannerProcess:
         self.process.start()
         child.close()
         self._busy = False
+        self._rows: FloatArray | None = None
+        self._t_rows = 0.0
+        self._planner: ScenarioPlanner | None = None
         self._sent_targets = len(known)
         self.requests = 0
         self.decisions = 0
@@ -91,8 +98,8 @@ class PlannerProcess:
 
     def decide(self, t: float, measured: FloatArray, rows: FloatArray,
                planner: ScenarioPlanner) -> Decision | None:
-        """The decision that arrived since the last call (None: none), and a request
-        for this step's input if the child is idle; never blocks on the child."""
+        """The decision that arrived since the last call (None: none); never blocks.
+        Keeps this step's planner input for :meth:`ahead`."""
         start = time.perf_counter()
         latest: Decision | None = None
         while self._conn.poll():
@@ -103,14 +110,30 @@ class PlannerProcess:
                 self.decisions += 1
             else:
                 self.errors.append(str(answer))
-        if not self._busy:
-            new = planner.targets[self._sent_targets:]
-            self._sent_targets = len(planner.targets)
-            self._conn.send((t, measured.copy(), rows.copy(), new))
-            self._busy = True
-            self.requests += 1
+        self._rows = rows.copy()
+        self._t_rows = t
+        self._planner = planner
         self.wait_time += time.perf_counter() - start
         return latest
+
+    def ahead(self, t_next: float, predicted: FloatArray) -> bool:
+        """Ask for the decision of the next step at ``t_next`` (s) from the own state
+        the NMPC predicts then and the targets of this step moved on at their
+        velocities, if the child is idle (after the command has left: the step never
+        waits). Returns whether it was asked."""
+        if self._busy or self._rows is None or self._planner is None:
+            return False
+        start = time.perf_counter()
+        rows = self._rows.copy()
+        dt = t_next - self._t_rows
+        rows[:, 0:2] += rows[:, 2:4] * dt
+        new = self._planner.targets[self._sent_targets:]
+        self._sent_targets = len(self._planner.targets)
+        self._conn.send((t_next, predicted.copy(), rows, new))
+        self._busy = True
+        self.requests += 1
+        self.wait_time += time.perf_counter() - start
+        return True
 
     def close(self) -> None:
         """Stop the child (asked, then terminated, then killed) and reap it."""

@@ -333,6 +333,8 @@ class LiveRuntime:
         alarm_lines = self.bridge.alarm_sentences(t, self.clock.utc(t))
         if alarm_lines:
             self.outputs.send(alarm_lines)
+        if self.planner is not None and control is not None:  # the next step's decision
+            self.planner.ahead(t + self.ctl.sample_time, control.solution.X[1, :6])
         self.log.write(">", lines + alarm_lines, sent)
         self.counts["steps"] += 1
         self._targets = len(tracks)
