@@ -198,3 +198,30 @@ def test_sigint_stops_live_cleanly_with_its_planner(tmp_path: Path) -> None:
     logged = (run / "nmea.log").read_text().splitlines()
     assert any(" < $GPGGA" in ln for ln in logged) and any(" > $PVMC,CMD" in ln for ln in logged)
     assert json.loads((run / "summary.json").read_text())["steps"] == summary["steps"]
+
+
+def test_a_restart_resumes_the_run_clock(tmp_path: Path) -> None:
+    in_port, out_port = _port(), _port()
+    overrides = [f'live.inputs=["udp://127.0.0.1:{in_port}"]',
+                 f'live.outputs=["udp://127.0.0.1:{out_port}"]', 'live.planner="inline"']
+    scenario = load_scenario(resolve_scenario("multi_target"), overrides)
+    ship = _Ship(scenario.frame(), in_port, out_port)
+    try:
+        for resume, start in ((False, 0.0), (True, 100.0)):
+            runtime = LiveRuntime(scenario, tmp_path / "run", FACTOR, resume=resume)
+            stop = threading.Event()
+            thread = threading.Thread(target=runtime.run, args=(stop,), daemon=True)
+            thread.start()
+            ship.lines.clear()
+            ship.wait_for("PVMC,CMD", sending_from=start)
+            stop.set()
+            thread.join(30.0)
+            assert not thread.is_alive()
+            first = next(c for c in map(parse_command, ship.lines) if c is not None)
+            # resumed: the clock of the first run goes on (GNSS time 100 s is t = 100 s)
+            assert first.t == pytest.approx(start, abs=5.0)
+            assert first.step == round(first.t / 5.0)
+    finally:
+        ship.close()
+    steps = (tmp_path / "run" / "steps.jsonl").read_text().splitlines()
+    assert json.loads(steps[-1])["t"] >= 100.0 - 5.0
