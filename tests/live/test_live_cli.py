@@ -33,3 +33,10 @@ def test_bad_times(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["live", "multi_target", "--set", "live.dead_reckoning=1",
                  "--set", "live.fix_timeout=5"]) == 2
     assert "dead_reckoning" in error_line(capsys)
+
+
+def test_sil_refuses_bad_settings_before_starting(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["sil", "crossing_ellipse", "--time-factor", "-1", "--json"]) == 2
+    assert "--time-factor" in error_line(capsys)
+    assert main(["sil", "crossing_ellipse", "--set", "live.deadline=-1", "--json"]) == 2
+    assert "--set live.deadline" in error_line(capsys)
