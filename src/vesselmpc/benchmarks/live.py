@@ -8,7 +8,9 @@ time for ``--duration`` simulated seconds. Reported per configuration: the laten
 from a position fix's arrival to the command leaving the socket and, measured in
 the same run, the NMPC step alone (``step_ms``), median/p99/max in ms, with the ratio
 of the latency's median to the step's; the deadline misses; the first step (the
-solver's cold start) apart. ``acceptance``: latency p99 <= 50 ms with 10 targets,
+solver's cold start) apart. With 10 targets the suite runs once more with the
+planner inline (``live.planner = "inline"``: each step waits for it, as ``vesselmpc
+run``), to show what taking it off the step's path saves. ``acceptance``: latency p99 <= 50 ms with 10 targets,
 the planner off the step's path (issue 25).
 """
 
@@ -41,13 +43,18 @@ def run_live_benchmark(counts: tuple[int, ...] = TARGET_COUNTS, domain: str = "c
                            "domain": domain, "load_average": list(os.getloadavg()),
                            "runs": {}}
     with tempfile.TemporaryDirectory(prefix="vesselmpc-bench-live-") as scratch:
-        for n in counts:
+        runs = [(n, "process") for n in counts]
+        if 10 in counts:  # the planner on the step's path, for comparison
+            runs.append((10, "inline"))
+        for n, planner in runs:
             path = Path(scratch) / f"live_{n}.toml"
             path.write_text(toml_dumps(scale_scenario(domain, n)))
-            _, live = run_sil(path, [f"scenario.duration={duration}"], time_factor,
-                              Path(scratch) / f"run_{n}")
+            name = f"{n}_targets" + ("" if planner == "process" else "_planner_inline")
+            _, live = run_sil(path, [f"scenario.duration={duration}",
+                                     f'live.planner="{planner}"'], time_factor,
+                              Path(scratch) / f"run_{name}")
             latency, step = live["latency_ms"], live["step_ms"]
-            out["runs"][f"{n}_targets"] = {
+            out["runs"][name] = {
                 "latency_ms": latency, "step_ms": step,
                 "latency_to_step_median": (latency["median"] / step["median"]
                                            if latency["median"] and step["median"] else None),
@@ -69,7 +76,7 @@ def format_result(result: dict[str, Any]) -> str:
              + ", ".join(f"{v:.1f}" for v in result["load_average"])]
     for name, r in result["runs"].items():
         lat, step = r["latency_ms"], r["step_ms"]
-        lines.append(f"  {name:10s} latency median {lat['median']:6.2f}  p99 {lat['p99']:6.2f}  "
+        lines.append(f"  {name:26s} latency median {lat['median']:6.2f}  p99 {lat['p99']:6.2f}  "
                      f"max {lat['max']:6.2f} | step alone median {step['median']:6.2f}  p99 "
                      f"{step['p99']:6.2f}  max {step['max']:6.2f} | "
                      f"x{r['latency_to_step_median']:.2f} | {r['deadline_misses']} deadline "
