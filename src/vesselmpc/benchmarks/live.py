@@ -10,8 +10,8 @@ the same run, the NMPC step alone (``step_ms``), median/p99/max in ms, with the 
 of the latency's median to the step's; the deadline misses; the first step (the
 solver's cold start) apart. With 10 targets the suite runs once more with the
 planner inline (``live.planner = "inline"``: each step waits for it, as ``vesselmpc
-run``), to show what taking it off the step's path saves. ``acceptance``: latency p99 <= 50 ms with 10 targets,
-the planner off the step's path (issue 25).
+run``), to show what taking it off the step's path saves. ``acceptance``: latency
+p99 <= 50 ms with 10 targets, the planner off the step's path (issue 25).
 """
 
 from __future__ import annotations
