@@ -37,6 +37,7 @@ from vesselmpc.live.sockets import SentenceLog
 from vesselmpc.nmea.orders import Command, parse_command
 from vesselmpc.nmea.sensors_out import sensor_sentences
 from vesselmpc.scenario.loader import load_scenario
+from vesselmpc.sim import build
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.sim.world import Plant
 
@@ -188,10 +189,10 @@ def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
               time_factor: float) -> dict[str, list[Any]]:
     """The paced loop; the fine grid (``t``, ``x``, ``tau``, ``w`` segments)."""
     frame = scenario.frame()
-    cfg = scenario.target_link
-    ais = AisLink(frame, link_ships(world.targets, classes=[t.ais_class for t in
-                                                            scenario.targets]),
-                  cfg.build() if cfg is not None else LinkConfig())
+    # the scenario's AIS link (as `vesselmpc run` builds it), else an unimpaired one
+    ais = build.build_link(scenario, world.targets) or AisLink(
+        frame, link_ships(world.targets, classes=[t.ais_class for t in scenario.targets]),
+        LinkConfig())
     epoch = ais.config.epoch
     dt = world.simulator.dt
     n_fine = max(1, round(scenario.scenario.duration / dt))
