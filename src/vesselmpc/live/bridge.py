@@ -1,7 +1,7 @@
 """What the live controller tells the bridge each step: sentences from its results.
 
 :class:`Bridge` turns a step's command and plan into ``$PVMC,CMD``, ``HTC``,
-``APB``/``XTE`` (the route's active leg), ``TXT`` (the planner's reason, when it
+``APB``/``XTE`` (the route's active leg; these go out first), ``TXT`` (the planner's reason, when it
 changes), ``RTE``/``WPL`` (the nominal route ``VMROUTE`` and, while manoeuvring, the
 planned manoeuvre ``VMPLAN``, every ``route_interval`` s and when the decision
 changes) and ``ALR`` (each alarm on change and every ``alarm_interval`` s);
@@ -48,8 +48,10 @@ class Bridge:
     _behaviour: tuple[float, float, bool] | None = None
 
     def step_sentences(self, cmd: orders.Command, plan_states: FloatArray | None,
-                       decision: Decision | None, position: FloatArray | None) -> list[str]:
-        """The command first (it leaves first), then the orders and the plan."""
+                       decision: Decision | None,
+                       position: FloatArray | None) -> tuple[list[str], list[str]]:
+        """The command and the orders (sent at once), then the text and the routes
+        (sent after them)."""
         out = [orders.command(cmd)]
         if plan_states is not None and plan_states.shape[0] > 1:
             nxt = plan_states[1]
@@ -59,16 +61,17 @@ class Bridge:
             if self.route is not None and position is not None:
                 leg = self._leg(position)
                 out += [orders.apb(leg, heading), orders.xte(leg)]
+        later: list[str] = []
         if decision is not None:
             if decision.reason != self._reason:
                 self._reason = decision.reason
-                out += orders.txt(decision.reason)
+                later += orders.txt(decision.reason)
             behaviour = (decision.course_offset, decision.speed_factor, decision.manoeuvring)
             if behaviour != self._behaviour:
                 self._behaviour = behaviour
                 self._next_route = -math.inf
-        out += self.routes(cmd.t, decision)
-        return out
+        later += self.routes(cmd.t, decision)
+        return out, later
 
     def _leg(self, position: FloatArray) -> orders.Leg:
         route = self.route

@@ -321,7 +321,7 @@ class LiveRuntime:
         alarms["fail_safe"] = self._fail_safe
         alarms["engaged"] = decision is not None and decision.manoeuvring
         cmd = orders.Command(t, k, float(tau[0]), float(tau[1]), status)
-        lines = self.bridge.step_sentences(
+        lines, later = self.bridge.step_sentences(
             cmd, None if control is None else control.solution.X, decision, state)
         sent = self.outputs.send(lines)
         late = sent > deadline
@@ -330,7 +330,7 @@ class LiveRuntime:
             self._miss_until = t + self.cfg.alarm_interval
             self.event(f"step {k}: deadline missed by {(sent - deadline) * 1e3:.1f} ms")
         alarms["deadline"] = t < self._miss_until
-        alarm_lines = self.bridge.alarm_sentences(t, self.clock.utc(t))
+        alarm_lines = later + self.bridge.alarm_sentences(t, self.clock.utc(t))
         if alarm_lines:
             self.outputs.send(alarm_lines)
         if self.planner is not None and control is not None:  # the next step's decision
