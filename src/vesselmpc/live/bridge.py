@@ -49,9 +49,9 @@ class Bridge:
 
     def step_sentences(self, cmd: orders.Command, plan_states: FloatArray | None,
                        decision: Decision | None,
-                       position: FloatArray | None) -> tuple[list[str], list[str]]:
-        """The command and the orders (sent at once), then the text and the routes
-        (sent after them)."""
+                       position: FloatArray | None) -> list[str]:
+        """The command and the orders (they leave first: :meth:`later_sentences`
+        follows)."""
         out = [orders.command(cmd)]
         if plan_states is not None and plan_states.shape[0] > 1:
             nxt = plan_states[1]
@@ -61,6 +61,10 @@ class Bridge:
             if self.route is not None and position is not None:
                 leg = self._leg(position)
                 out += [orders.apb(leg, heading), orders.xte(leg)]
+        return out
+
+    def later_sentences(self, t: float, decision: Decision | None) -> list[str]:
+        """The planner's reason when it changed, and the routes when due."""
         later: list[str] = []
         if decision is not None:
             if decision.reason != self._reason:
@@ -70,8 +74,8 @@ class Bridge:
             if behaviour != self._behaviour:
                 self._behaviour = behaviour
                 self._next_route = -math.inf
-        later += self.routes(cmd.t, decision)
-        return out, later
+        later += self.routes(t, decision)
+        return later
 
     def _leg(self, position: FloatArray) -> orders.Leg:
         route = self.route

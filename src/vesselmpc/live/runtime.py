@@ -35,8 +35,10 @@ The run directory gets ``nmea.log`` (every sentence in and out), ``steps.jsonl``
 
 from __future__ import annotations
 
+import gc
 import json
 import math
+import sys
 import threading
 import time
 from collections import deque
@@ -69,6 +71,9 @@ from vesselmpc.sim.step_result import status_of
 LATENCY_SAMPLES = 100_000
 """Latencies kept for the percentiles (the latest; the maximum is of all)."""
 _FIXES = ("GGA", "RMC", "VDO")
+SWITCH_INTERVAL = 1e-3
+"""s: how long a Python thread may hold the interpreter while another waits (the
+input thread against the step; Python's default is 5 ms)."""
 FIX_TOLERANCE = 1e-3
 """s: a fix stamped this close before a step's time is the step's fix."""
 
@@ -201,6 +206,9 @@ class LiveRuntime:
     # --- the step loop ----------------------------------------------------------
     def run(self, stop: threading.Event, duration: float | None = None) -> dict[str, Any]:
         """Step until ``stop`` is set or the live clock passes ``duration`` s."""
+        # the input thread hands the interpreter back to the step within 1 ms
+        previous = sys.getswitchinterval()
+        sys.setswitchinterval(SWITCH_INTERVAL)
         self.inputs.start()
         self.event("listening on " + ", ".join(self.cfg.inputs))
         ts = self.ctl.sample_time
@@ -234,6 +242,7 @@ class LiveRuntime:
                 self._step(k, k * ts)
                 k += 1
         finally:
+            sys.setswitchinterval(previous)
             summary = self.close()
         return summary
 
@@ -272,6 +281,13 @@ class LiveRuntime:
         return out
 
     def _step(self, k: int, t: float) -> None:
+        gc.disable()  # no collection between the fix and the command: it runs after
+        try:
+            self._timed_step(k, t)
+        finally:
+            gc.enable()
+
+    def _timed_step(self, k: int, t: float) -> None:
         begun = time.monotonic()
         fix_t, fix_wall = self._fix_done
         deadline = self.clock.wall_at(t + self.cfg.deadline)
@@ -287,6 +303,7 @@ class LiveRuntime:
         if not warm_up:
             watchdog.start()
         state, age, fix_wall, tracks = self._snapshot(t)
+        snapped = time.monotonic()
         control: ControlStep | None = None
         status = "fail_safe"
         lost = age > self.cfg.fix_timeout
@@ -313,24 +330,27 @@ class LiveRuntime:
                 if lost:
                     self.counts["dead_reckoning_steps"] += 1
         watchdog.cancel()
+        stepped = time.monotonic()
         decision = self.ctl.decision
-        if decision is not None and decision is not self._seen_decision:
-            self._take(decision)
         alarms = self.bridge.alarms
         alarms["sensor_lost"] = lost
         alarms["fail_safe"] = self._fail_safe
         alarms["engaged"] = decision is not None and decision.manoeuvring
         cmd = orders.Command(t, k, float(tau[0]), float(tau[1]), status)
-        lines, later = self.bridge.step_sentences(
+        lines = self.bridge.step_sentences(
             cmd, None if control is None else control.solution.X, decision, state)
         sent = self.outputs.send(lines)
+        gc.enable()
+        if decision is not None and decision is not self._seen_decision:
+            self._take(decision)
         late = sent > deadline
         if late:
             self.counts["deadline_misses"] += 1
             self._miss_until = t + self.cfg.alarm_interval
             self.event(f"step {k}: deadline missed by {(sent - deadline) * 1e3:.1f} ms")
         alarms["deadline"] = t < self._miss_until
-        alarm_lines = later + self.bridge.alarm_sentences(t, self.clock.utc(t))
+        alarm_lines = (self.bridge.later_sentences(t, decision)
+                       + self.bridge.alarm_sentences(t, self.clock.utc(t)))
         if alarm_lines:
             self.outputs.send(alarm_lines)
         if self.planner is not None and control is not None:  # the next step's decision
@@ -349,7 +369,8 @@ class LiveRuntime:
         if control is not None and not warm_up:
             self.step_times.append(control.step_time)
         self._record(k, t, state, tau, status, control, latency, late or fired.is_set(),
-                     begun - fix_wall)
+                     {"wake": begun - fix_wall, "snapshot": snapped - begun,
+                      "controller": stepped - snapped, "send": sent - stepped})
         self._status(t)
 
     def _take(self, decision: Decision) -> None:
@@ -384,11 +405,13 @@ class LiveRuntime:
 
     def _record(self, k: int, t: float, state: FloatArray | None, tau: FloatArray,
                 status: str, control: ControlStep | None, latency: float, late: bool,
-                wake: float) -> None:
+                phases: dict[str, float]) -> None:
         """One line of ``steps.jsonl``; ``latency`` (fix arrival to command sent) and
-        ``wake`` (fix arrival to the step's start) in s."""
+        its ``phases`` (s): ``wake`` (fix arrival to the step's start), ``snapshot``
+        (the readings and tracks), ``controller`` (planner hand-over and NMPC),
+        ``send`` (the sentences made and sent)."""
         row: dict[str, Any] = {"k": k, "t": t, "status": status, "tau": [float(v) for v in tau],
-                               "latency": latency, "wake": wake, "late": late,
+                               "latency": latency, "phases": phases, "late": late,
                                "x": None if state is None else state.tolist(),
                                "x_ref": self.ctl.reference.states(np.array([t]))[0].tolist()}
         if control is not None:
