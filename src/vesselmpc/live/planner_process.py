@@ -26,6 +26,7 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from vesselmpc.conventions import FloatArray
+from vesselmpc.errors import VesselMPCError
 from vesselmpc.guidance.base import Reference
 from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import ScenarioPlanner
@@ -94,7 +95,8 @@ class PlannerProcess:
         """Parent-side time spent handing requests over and taking decisions, s."""
         if not self._conn.poll(timeout) or self._conn.recv() != "ready":
             self.close()
-            raise RuntimeError("the planner process did not start")
+            raise VesselMPCError("live.planner: the planner process did not start (use "
+                                 "live.planner = \"inline\" to plan within the step)")
 
     def decide(self, t: float, measured: FloatArray, rows: FloatArray,
                planner: ScenarioPlanner) -> Decision | None:
