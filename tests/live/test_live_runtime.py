@@ -98,7 +98,9 @@ def live(tmp_path: Path) -> Iterator[tuple[LiveRuntime, _Ship, threading.Event]]
     scenario = load_scenario(resolve_scenario("multi_target"), [
         f'live.inputs=["udp://127.0.0.1:{in_port}", "udp://127.0.0.1:{ais_port}"]',
         f'live.outputs=["udp://127.0.0.1:{out_port}"]', "live.fix_timeout=1.5",
-        "live.dead_reckoning=4", "live.max_tracks=50", "live.max_line_rate=1000",
+        # on the 5 s step grid, at least one step dead-reckons (age 1.5..9 s) before
+        # the fail-safe, whenever the fixes stop
+        "live.dead_reckoning=9", "live.max_tracks=50", "live.max_line_rate=1000",
         'live.planner="inline"'])
     ship = _Ship(scenario.frame(), in_port, out_port, ais_port)
     runtime = LiveRuntime(scenario, tmp_path / "run", FACTOR)
@@ -123,7 +125,7 @@ def test_sensor_loss_dead_reckons_then_fails_safe_with_alarms_and_resumes(
     fail_safe = [c for c in map(parse_command, ship.lines) if c is not None
                  and c.status == "fail_safe"]
     assert fail_safe, "no fail-safe command"
-    assert fail_safe[0].t - t >= 4.0 - 1.0  # only after the dead-reckoning time
+    assert fail_safe[0].t - t >= 9.0 - 1.0  # only after the dead-reckoning time
     ship.lines.clear()
     ship.wait_for(",002,V,", sending_from=fail_safe[-1].t + 2.0)  # fixes back: cleared
     ship.wait_for(",O*", sending_from=fail_safe[-1].t + 8.0)  # and solving again
