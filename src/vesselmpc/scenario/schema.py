@@ -29,6 +29,7 @@ from vesselmpc.scenario.controller import ControllerConfig
 from vesselmpc.scenario.environment import EnvironmentConfig
 from vesselmpc.scenario.fields import Longitude
 from vesselmpc.scenario.geodetic import resolve_geodetic
+from vesselmpc.scenario.live import LiveConfig
 from vesselmpc.scenario.ships import (
     OwnShip,
     Plant,
@@ -95,6 +96,7 @@ class Scenario(Strict):
     target_link: TargetLinkConfig | None = None
     intent: IntentSettings | None = None
     sensors: Sensors = Sensors()
+    live: LiveConfig | None = None
     published: Published = Published()
 
     @model_validator(mode="before")
