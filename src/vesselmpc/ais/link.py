@@ -271,7 +271,7 @@ class AisLink:
                 self.feed.tracker.update(dataclasses.replace(report, time=received)
                                          if isinstance(report, PositionReport) else report)
 
-    def transmit(self, t: float) -> list[str]:
+    def arrivals(self, t: float) -> list[str]:
         """The sentences that reach a receiver up to sim time ``t`` (s), for a receiver
         elsewhere (software in the loop): the reports due are made, impaired as
         configured, and handed out instead of to this link's own feed."""

@@ -203,7 +203,7 @@ def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
 
     def sentences(t: float) -> None:
         lines = sensor_sentences(frame, world.state, (epoch + t) % 86400.0)
-        lines += ais.transmit(t)
+        lines += ais.arrivals(t)
         link.send(lines)
         log.write(">", lines, time.monotonic())
 
