@@ -1,6 +1,6 @@
 """``vesselmpc live`` on real localhost sockets: sensor loss leads to the fail-safe and
 its alarm and the controller resumes; hostile input is counted and bounded while the
-steps go on; SIGINT stops it cleanly with its planner process."""
+steps go on; SIGINT or SIGTERM stops it cleanly with its planner process."""
 
 from __future__ import annotations
 
@@ -167,7 +167,9 @@ def test_hostile_input_is_counted_and_bounded_while_the_steps_go_on(
     assert psutil.Process().memory_info().rss - rss < 200e6
 
 
-def test_sigint_stops_live_cleanly_with_its_planner(tmp_path: Path) -> None:
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_signal_stops_live_cleanly_with_its_planner(tmp_path: Path,
+                                                      stop: signal.Signals) -> None:
     in_port, out_port = _port(), _port()
     run = tmp_path / "run"
     child = subprocess.Popen(
@@ -185,7 +187,7 @@ def test_sigint_stops_live_cleanly_with_its_planner(tmp_path: Path) -> None:
         ship.wait_for("PVMC,CMD", sending_from=0.0)
         family = psutil.Process(child.pid).children(recursive=True)
         assert family, "the planner runs in its own process"
-        child.send_signal(signal.SIGINT)
+        child.send_signal(stop)
         out, err = child.communicate(timeout=60)
         ship.close()
     finally:
