@@ -173,9 +173,13 @@ def _report(model: type[BaseModel], item: Mapping[str, Any], root: str, schema: 
     if item["type"] == "float_parsing" and isinstance(item.get("input"), str):
         return field, _not_a_number(field, item["input"])
     text = str(item["msg"]).removeprefix("Value error, ")
-    named = _NAMED.match(text) if field == root else None
-    if named:  # a check across sections names its field first: "own_ship.vessel: ..."
-        return named.group(1), named.group(2)
+    named = _NAMED.match(text)
+    if named and field == root:  # a check across sections names its field first
+        return named.group(1), named.group(2)  # "own_ship.vessel: ..."
+    given = item.get("input")
+    if named and isinstance(given, Mapping) and named.group(1).split(".")[0] in given:
+        # a section's check names one of its fields: "targets.0" + "planner: ..."
+        return f"{field}.{named.group(1)}", named.group(2)
     return field, text
 
 

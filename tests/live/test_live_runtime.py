@@ -57,7 +57,7 @@ class _Ship:
         psi = math.radians(45.0)
         state = np.array([5.5814 * t * math.cos(psi), 5.5814 * t * math.sin(psi), psi,
                           5.5814, 0.0, 0.0])
-        self.send([*sensor_sentences(self.frame, state, (DEFAULT_EPOCH + t) % 86400.0)])
+        self.send([*sensor_sentences(self.frame, state, DEFAULT_EPOCH + t)])
 
     def send(self, lines: list[str] | list[bytes], ais: bool = False) -> None:
         data = b"".join((ln.encode() if isinstance(ln, str) else ln) + b"\r\n" for ln in lines)

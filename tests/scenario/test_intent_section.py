@@ -30,7 +30,7 @@ def test_a_valid_intent_section_builds_its_settings() -> None:
     ({"target": {"intent": "liar", "controller": "none", "avoid": False}},
      "targets.0.intent"),
     ({"collision": {"domain": "circle", "mode": "source"}}, "intent.exchange"),
-    ({"target": {"planner": True, "avoid": False}}, "targets.0: planner"),
+    ({"target": {"planner": True, "avoid": False}}, "targets.0.planner: only"),
     ({"intent": {"waypoints": 17}}, "intent.waypoints"),
     ({"intent": {"periodd": 3}}, "intent.periodd"),
 ])
@@ -43,3 +43,10 @@ def test_what_cannot_work_is_an_error_naming_the_field(change: dict[str, Any],
     with pytest.raises(ConfigError) as err:
         validate_scenario(data)
     assert field in str(err.value)
+
+
+def test_a_targets_own_check_names_its_field_path() -> None:
+    with pytest.raises(ConfigError) as err:
+        validate_scenario(_data(planner=True, avoid=False))
+    assert err.value.field == "targets.0.planner"
+    assert err.value.problem.startswith("only for a target with controller = 'nmpc'")

@@ -56,7 +56,35 @@ def test_a_plan_goes_out_at_the_period_and_at_once_when_it_changes() -> None:
     times, pos = _plan(35.0)
     turned = pos.copy()
     turned[10:] += np.array([60.0, 0.0])  # 60 m off the last broadcast, later on
-    assert ex.broadcast("T1", 35.0, times, turned)
+    assert not ex.broadcast("T1", 35.0, times, turned)  # within the minimum interval
+    times, pos = _plan(40.0)
+    assert not ex.broadcast("T1", 40.0, times, pos + 60.0)  # moved along, not changed
+    turned = pos.copy()
+    turned[10:] += np.array([60.0, 0.0])
+    assert ex.broadcast("T1", 40.0, times, turned)  # its shape changed: at once
+
+
+def test_a_new_decision_goes_out_at_once_past_the_minimum_interval() -> None:
+    ex = _exchange(period=30.0, min_interval=10.0)
+    assert ex.broadcast("T1", 0.0, *_plan(0.0), behaviour=(0.0, 1.0, False))
+    assert not ex.broadcast("T1", 5.0, *_plan(5.0), behaviour=(0.5, 1.0, True))
+    assert ex.broadcast("T1", 10.0, *_plan(10.0), behaviour=(0.5, 1.0, True))
+    assert not ex.broadcast("T1", 20.0, *_plan(20.0), behaviour=(0.5, 1.0, True))
+
+
+def test_the_addressed_form_is_read_by_its_addressee_only() -> None:
+    settings = {"broadcast": False, "addressed_to": (257900000, 257900001, 257900002)}
+    ex = _exchange(**settings)  # type: ignore[arg-type]
+    assert ex.broadcast("T1", 0.0, *_plan(0.0))  # to 257900000 and ...02, not itself
+    assert ex.record()["ships"]["T1"]["messages"] == 2
+    assert ex.receive(5.0) == 1  # the own ship's (257900000)
+    assert ex.not_addressed == 1  # the one to 257900002
+    broadcast = _exchange()
+    broadcast.broadcast("T1", 0.0, *_plan(0.0))
+    broadcast.receive(5.0)
+    addressed, sent = ex.routes.routes["T1"], broadcast.routes.routes["T1"]
+    np.testing.assert_array_equal(addressed.t, sent.t)  # the same route either way
+    np.testing.assert_array_equal(addressed.position, sent.position)
 
 
 def test_a_liar_broadcasts_a_starboard_turn_and_a_silent_ship_nothing() -> None:

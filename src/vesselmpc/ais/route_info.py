@@ -124,6 +124,10 @@ class RouteIntent:
     def addressed(self) -> bool:
         return self.destination is not None
 
+    def is_for(self, mmsi: int) -> bool:
+        """True when a station of ``mmsi`` is to read it: broadcast, or addressed to it."""
+        return self.destination is None or self.destination == mmsi
+
 
 def _put(value: int, bits: int, signed: bool = False) -> str:
     low, high = (-(1 << (bits - 1)), 1 << (bits - 1)) if signed else (0, 1 << bits)
@@ -164,19 +168,66 @@ def application_bits(intent: RouteIntent) -> str:
                           for lon, lat in waypoint_codes(intent))
 
 
+def binary_data_bits(intent: RouteIntent) -> str:
+    """The binary data of the message as a station hands it to its transponder (the
+    BBM/ABM sentences' encapsulated data): the DAC and FI (10 + 6 bits) and the
+    application data; the transponder adds the message ID, repeat indicator and
+    source (and, addressed, the sequence number, destination and retransmit flag)."""
+    fi = FI_BROADCAST if intent.destination is None else FI_ADDRESSED
+    return _put(DAC, 10) + _put(fi, 6) + application_bits(intent)
+
+
+def route_from_binary(bits: str, mmsi: int, received_utc: float,
+                      destination: int | None = None, sequence: int = 0) -> RouteIntent:
+    """The route of binary data as :func:`binary_data_bits` gives it (DAC 1 and FI 27
+    broadcast, FI 28 addressed), from ``mmsi``.
+
+    Raises:
+        RouteMessageError: another application (DAC/FI) or fields out of range.
+    """
+    if len(bits) < 16:
+        raise RouteMessageError("message too short")
+    fi = FI_BROADCAST if destination is None else FI_ADDRESSED
+    if _get(bits, 0, 10) != DAC or _get(bits, 10, 6) != fi:
+        raise RouteMessageError(f"not route information (DAC {_get(bits, 0, 10)}, "
+                                f"FI {_get(bits, 10, 6)})")
+    return read_application(bits[16:], received_utc, mmsi, destination=destination,
+                            sequence=sequence)
+
+
+def header_bits(msg_type: int, mmsi: int, destination: int | None = None,
+                sequence: int = 0, retransmit: bool = False) -> str:
+    """The ITU-R M.1371 header of binary message 8 (``destination`` None) or 6, what a
+    transponder puts before the binary data."""
+    if destination is None:
+        header = {"msg_type": msg_type, "repeat": 0, "mmsi": mmsi, "spare": 0}
+        table: _Table = _HEADER_8[:4]
+    else:
+        header = {"msg_type": msg_type, "repeat": 0, "mmsi": mmsi, "seqno": sequence,
+                  "dest_mmsi": destination, "retransmit": int(retransmit), "spare": 0}
+        table = _HEADER_6[:7]
+    return "".join(_put(header[name], bits) for name, bits in table)
+
+
 def message_bits(intent: RouteIntent) -> str:
     """The whole binary message (type 8 FI 27, or type 6 FI 28 when addressed)."""
-    if intent.destination is None:
-        header = {"msg_type": 8, "repeat": 0, "mmsi": intent.mmsi, "spare": 0, "dac": DAC,
-                  "fi": FI_BROADCAST}
-        table: _Table = _HEADER_8
-    else:
-        header = {"msg_type": 6, "repeat": 0, "mmsi": intent.mmsi,
-                  "seqno": intent.sequence, "dest_mmsi": intent.destination,
-                  "retransmit": int(intent.retransmit), "spare": 0, "dac": DAC,
-                  "fi": FI_ADDRESSED}
-        table = _HEADER_6
-    return "".join(_put(header[name], bits) for name, bits in table) + application_bits(intent)
+    msg_type = 8 if intent.destination is None else 6
+    return header_bits(msg_type, intent.mmsi, intent.destination, intent.sequence,
+                       intent.retransmit) + binary_data_bits(intent)
+
+
+def armour(bits: str) -> tuple[str, int]:
+    """Six-bit armour of a bit string (pyais's encoder): payload and fill bits."""
+    return SixBitNibleEncoder().encode(_bits_bytes(bits), len(bits))
+
+
+def message_sentences(bits: str, talker_id: str = "AI",
+                      sentence_type: Literal["VDM", "VDO"] = "VDM",
+                      channel: Literal["A", "B"] = "A", seq_id: int | None = None) -> list[str]:
+    """The VDM/VDO sentences of a whole AIS message ``bits`` (pyais frames them)."""
+    payload, fill = armour(bits)
+    return list(ais_to_nmea_0183(payload, talker_id, sentence_type, channel, fill,
+                                 seq_id=seq_id))
 
 
 def encode_route(intent: RouteIntent, talker_id: str = "AI",
@@ -187,19 +238,18 @@ def encode_route(intent: RouteIntent, talker_id: str = "AI",
     The broadcast form is made by pyais (``MessageType8Dac1Fid27``), the addressed form
     from :func:`message_bits` with pyais's six-bit armour.
     """
-    if intent.destination is None:
-        values = application_fields(intent)
-        codes = application_bits(intent)[sum(b for _, b in APPLICATION_FIELDS):]
-        data = _bits_bytes(codes)  # left-aligned, as pyais takes a bytes field
-        msg = MessageType8Dac1Fid27.create(
-            mmsi=intent.mmsi, linkage=values["linkage"], sender=values["sender"],
-            rtype=values["route_type"], month=values["month"], day=values["day"],
-            hour=values["hour"], minute=values["minute"], duration=values["duration"],
-            waycount=values["waypoint_count"], waypoints_data=data)
-        payload, fill = msg.encode()
-    else:
-        bits = message_bits(intent)
-        payload, fill = SixBitNibleEncoder().encode(_bits_bytes(bits), len(bits))
+    if intent.destination is not None:
+        return message_sentences(message_bits(intent), talker_id, sentence_type, channel,
+                                 seq_id)
+    values = application_fields(intent)
+    codes = application_bits(intent)[sum(b for _, b in APPLICATION_FIELDS):]
+    data = _bits_bytes(codes)  # left-aligned, as pyais takes a bytes field
+    msg = MessageType8Dac1Fid27.create(
+        mmsi=intent.mmsi, linkage=values["linkage"], sender=values["sender"],
+        rtype=values["route_type"], month=values["month"], day=values["day"],
+        hour=values["hour"], minute=values["minute"], duration=values["duration"],
+        waycount=values["waypoint_count"], waypoints_data=data)
+    payload, fill = msg.encode()
     return list(ais_to_nmea_0183(payload, talker_id, sentence_type, channel, fill,
                                  seq_id=seq_id))
 

@@ -2,7 +2,9 @@
 
 The child builds the same planner as the controller's (:func:`vesselmpc.sim.
 planning_setup.build_planning` of the same scenario and known targets) and answers
-each request ``(t, own_state, rows, new_targets)`` with its decision. The planner
+each request ``(t, own_state, rows, new_targets, routes)`` with its decision and, with
+``[intent]``, the targets it flagged and its plans along received routes (``routes``:
+the targets' routes received since the last request, :mod:`vesselmpc.live.intent`). The planner
 plans one sample ahead: once step ``k``'s command has left, the parent asks (if the
 child is idle; requests never queue up) for the decision at ``t_{k+1}`` from the own
 state the NMPC predicts then and the targets moved on at their velocities
@@ -30,6 +32,7 @@ from vesselmpc.errors import VesselMPCError
 from vesselmpc.guidance.base import Reference
 from vesselmpc.planning.decision import Decision
 from vesselmpc.planning.planner import ScenarioPlanner
+from vesselmpc.planning.received_routes import Mismatch, ReceivedRoute, ReceivedRoutes
 from vesselmpc.scenario.schema import Scenario
 from vesselmpc.scenario.vessels import own_vessel
 from vesselmpc.sim import build
@@ -47,6 +50,10 @@ def _serve(conn: Connection, scenario: Scenario, known: Sequence[KnownTarget]) -
     setup = build_planning(scenario, own_vessel(scenario), reference, known)
     if setup is None:
         return
+    received = None
+    if scenario.intent is not None and scenario.intent.exchange:
+        received = ReceivedRoutes(scenario.intent)
+        setup.planner.received = received
     conn.send("ready")
     while True:
         try:
@@ -55,15 +62,19 @@ def _serve(conn: Connection, scenario: Scenario, known: Sequence[KnownTarget]) -
             return
         if request is None:
             return
-        t, own, rows, new = request
+        t, own, rows, new, routes = request
         for target in new:
             setup.planner.add_target(target)
+        if received is not None:
+            for tid, route in routes:
+                received.receive(tid, route)
         try:
             decision: Any = setup.planner.plan(t, own, rows)
         except Exception as exc:  # reported to the parent, which keeps the last plan
             decision = f"{type(exc).__name__}: {exc}"
         setup.planner.decisions.clear()  # the parent keeps what it uses
-        conn.send(decision)
+        conn.send((decision, {} if received is None else dict(received.mismatches),
+                   {} if received is None else dict(received.used_steps)))
 
 
 class PlannerProcess:
@@ -93,6 +104,12 @@ class PlannerProcess:
         self.errors: list[str] = []
         self.wait_time = 0.0
         """Parent-side time spent handing requests over and taking decisions, s."""
+        self._routes: dict[str, ReceivedRoute] = {}
+        """The latest route of each target since the last request."""
+        self.mismatches: dict[str, Mismatch] = {}
+        """The targets the child flagged (``[intent]``), as of its last answer."""
+        self.used_steps: dict[str, int] = {}
+        """The child's plans along each target's received route."""
         if not self._conn.poll(timeout) or self._conn.recv() != "ready":
             self.close()
             raise VesselMPCError("live.planner: the planner process did not start (use "
@@ -105,8 +122,10 @@ class PlannerProcess:
         start = time.perf_counter()
         latest: Decision | None = None
         while self._conn.poll():
-            answer = self._conn.recv()
+            answer, mismatches, used = self._conn.recv()
             self._busy = False
+            self.mismatches.update(mismatches)
+            self.used_steps.update(used)
             if isinstance(answer, Decision):
                 latest = answer
                 self.decisions += 1
@@ -131,11 +150,16 @@ class PlannerProcess:
         rows[:, 0:2] += rows[:, 2:4] * dt
         new = self._planner.targets[self._sent_targets:]
         self._sent_targets = len(self._planner.targets)
-        self._conn.send((t_next, predicted.copy(), rows, new))
+        self._conn.send((t_next, predicted.copy(), rows, new, list(self._routes.items())))
+        self._routes = {}
         self._busy = True
         self.requests += 1
         self.wait_time += time.perf_counter() - start
         return True
+
+    def receive(self, target_id: str, route: ReceivedRoute) -> None:
+        """A target's received route, for the child with the next request."""
+        self._routes[target_id] = route
 
     def close(self) -> None:
         """Stop the child (asked, then terminated, then killed) and reap it."""

@@ -54,9 +54,11 @@ from vesselmpc.conventions import FloatArray
 from vesselmpc.errors import VesselMPCError
 from vesselmpc.guidance import WaypointReference
 from vesselmpc.live.bridge import Bridge
-from vesselmpc.live.clock import LiveClock
+from vesselmpc.live.clock import DAY, LiveClock
+from vesselmpc.live.intent import live_intent
 from vesselmpc.live.planner_process import PlannerProcess
 from vesselmpc.live.sockets import LineInputs, LineOutputs, SentenceLog
+from vesselmpc.live.steps import percentiles_ms, step_row
 from vesselmpc.models.vessel import VesselModel
 from vesselmpc.nmea import orders
 from vesselmpc.nmea.reader import MAX_LINE, NmeaReader
@@ -76,15 +78,6 @@ SWITCH_INTERVAL = 1e-3
 input thread against the step; Python's default is 5 ms)."""
 FIX_TOLERANCE = 1e-3
 """s: a fix stamped this close before a step's time is the step's fix."""
-
-
-def percentiles_ms(values: Any) -> dict[str, float | None]:
-    """``{median, p99, max}`` of times in s, in ms (None without any)."""
-    data = np.asarray(list(values), dtype=float)
-    if data.size == 0:
-        return {"median": None, "p99": None, "max": None}
-    return {"median": float(np.median(data)) * 1e3,
-            "p99": float(np.percentile(data, 99)) * 1e3, "max": float(data.max()) * 1e3}
 
 
 class LiveRuntime:
@@ -113,6 +106,8 @@ class LiveRuntime:
         self._lock = threading.Lock()
         self._fixed = threading.Event()
         self._new_fix = False
+        self._day: float | None = None
+        """Midnight UTC (POSIX s) of the run's start date (:meth:`_ais_epoch`)."""
         self._fix_done: tuple[float, float] = (-math.inf, 0.0)
         """Live time and arrival (``time.monotonic()``) of the last fix read whole."""
         self.outputs = LineOutputs(self.cfg.outputs)
@@ -136,6 +131,10 @@ class LiveRuntime:
         self._declared = {self.cfg.first_mmsi + i: (tg.id, build.target_domain(scenario, i))
                           for i, tg in enumerate(scenario.targets)}
         self._own_domain = build.own_domain(scenario)
+        self.intent = live_intent(scenario, self.cfg.own_station(), self.ctl.planning,
+                                  self.planner, lambda m: self._declared.get(m, (str(m),))[0])
+        if self.intent is None:
+            self.bridge.alarms.pop("intent_mismatch")
         self.latencies: deque[float] = deque(maxlen=LATENCY_SAMPLES)
         self.step_times: deque[float] = deque(maxlen=LATENCY_SAMPLES)
         self.max_latency = 0.0
@@ -175,7 +174,8 @@ class LiveRuntime:
                 self.counts["before_start"] += 1  # no time base for AIS yet
                 self.reader.counts.lines += 1
             else:
-                kind = self.reader.feed(line, t, (self.clock.start_utc or 0.0) + t, wall)
+                ais = started and line.lstrip()[:1] in (b"!", b"\\")
+                kind = self.reader.feed(line, t, self._ais_epoch() + t if ais else 0.0, wall)
                 if kind in _FIXES:
                     own = self.reader.own
                     t_fix = self.clock.fix(None if kind == "VDO" else own.utc, wall)
@@ -187,6 +187,15 @@ class LiveRuntime:
         self.log.write("<", [line], wall)
         if self.cfg.forward and len(line) <= MAX_LINE and line.isascii():
             self.forward.send([line.decode("ascii").rstrip()])
+
+    def _ais_epoch(self) -> float:
+        """UTC (POSIX s) of live time 0, the AIS side's clock (route messages code a
+        date): the date of the first RMC read (the host's date without one) and the
+        clock's start time of day."""
+        if self._day is None:
+            own = self.reader.own.date
+            self._day = own if own is not None else math.floor(time.time() / DAY) * DAY
+        return self._day + (self.clock.start_utc or 0.0)
 
     def _batch_done(self) -> None:
         """The sentences read together are in: a new fix wakes the step loop."""
@@ -262,12 +271,15 @@ class LiveRuntime:
             age = own.fix_age(t)
             fix_wall = own.fix_wall or time.monotonic()
             tracks = self._tracks(t, state) if state is not None else []
+            routes = self.reader.ais.decoder.take_routes()  # never piling up
+        if self.intent is not None:
+            self.intent.take(routes, self._ais_epoch())
         return state, math.inf if age is None else age, fix_wall, tracks
 
     def _tracks(self, t: float, state: FloatArray) -> list[TargetTrack]:
         if self.ctl.avoidance is None:
             return []
-        now = (self.clock.start_utc or 0.0) + t
+        now = self._ais_epoch() + t
         near = []
         for track in self.reader.ais.tracker.tracks(now):
             dist = float(np.hypot(*(track.position - state[:2])))
@@ -343,13 +355,19 @@ class LiveRuntime:
         gc.enable()
         if decision is not None and decision is not self._seen_decision:
             self._take(decision)
+        intent_lines: list[str] = []
+        if self.intent is not None:  # a flagged target's alarm; the own plan out
+            alarms["intent_mismatch"], intent_lines, events = self.intent.step(t, tracks)
+            for text in events:
+                self.event(f"step {k}: {text}")
+            intent_lines += self.intent.sentences(t, decision, self._ais_epoch())
         late = sent > deadline
         if late:
             self.counts["deadline_misses"] += 1
             self._miss_until = t + self.cfg.alarm_interval
             self.event(f"step {k}: deadline missed by {(sent - deadline) * 1e3:.1f} ms")
         alarms["deadline"] = t < self._miss_until
-        alarm_lines = (self.bridge.later_sentences(t, decision)
+        alarm_lines = (intent_lines + self.bridge.later_sentences(t, decision)
                        + self.bridge.alarm_sentences(t, self.clock.utc(t)))
         if alarm_lines:
             self.outputs.send(alarm_lines)
@@ -406,25 +424,9 @@ class LiveRuntime:
     def _record(self, k: int, t: float, state: FloatArray | None, tau: FloatArray,
                 status: str, control: ControlStep | None, latency: float, late: bool,
                 phases: dict[str, float]) -> None:
-        """One line of ``steps.jsonl``; ``latency`` (fix arrival to command sent) and
-        its ``phases`` (s): ``wake`` (fix arrival to the step's start), ``snapshot``
-        (the readings and tracks), ``controller`` (planner hand-over and NMPC),
-        ``send`` (the sentences made and sent)."""
-        row: dict[str, Any] = {"k": k, "t": t, "status": status, "tau": [float(v) for v in tau],
-                               "latency": latency, "phases": phases, "late": late,
-                               "x": None if state is None else state.tolist(),
-                               "x_ref": self.ctl.reference.states(np.array([t]))[0].tolist()}
-        if control is not None:
-            sol = control.solution
-            row.update(b_hat=control.b_hat.tolist(), solve_time=sol.solve_time,
-                       step_time=control.step_time, solver_status=int(sol.status),
-                       iterations=int(sol.iterations), fallback=control.fallback,
-                       rescued=control.rescued, last_resort=control.last_resort,
-                       boxed_in=control.boxed_in, qp_failures=control.qp_failures,
-                       rescue_timeout=control.rescue_timeout,
-                       bound_violation=control.bound_violation,
-                       constraint_slack=sol.constraint_slack,
-                       predicted_x=sol.X[:, :6].tolist(), predicted_u=sol.U.tolist())
+        """One line of ``steps.jsonl`` (:func:`~vesselmpc.live.steps.step_row`)."""
+        row = step_row(k, t, state, tau, status, control, latency, late, phases,
+                       self.ctl.reference.states(np.array([t]))[0])
         self._steps.write(json.dumps(row, allow_nan=True) + "\n")
 
     def _status(self, t: float) -> None:
@@ -437,7 +439,8 @@ class LiveRuntime:
         line = orders.status(t, self.counts["steps"], mode, self.counts["deadline_misses"],
                              self._last_latency * 1e3, self._targets, c.lines,
                              c.malformed + c.bad_checksum + c.over_long,
-                             self.inputs.counts.dropped)
+                             self.inputs.counts.dropped,
+                             0 if self.intent is None else len(self.intent.routes.mismatches))
         self.log.write(">", [line], self.outputs.send([line]))
 
     def summary(self) -> dict[str, Any]:
@@ -462,6 +465,8 @@ class LiveRuntime:
                 "outputs_lost": self.outputs.lost,
                 "controller": vars(self.ctl.counts()).copy(),
             }
+        if self.intent is not None:
+            out["intent"] = self.intent.summary([tg.id for tg in self.scenario.targets])
         if self.planner is not None:
             out["planner"] = {"requests": self.planner.requests,
                               "decisions": self.planner.decisions,

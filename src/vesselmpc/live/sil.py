@@ -8,7 +8,11 @@ the own ship's sensor sentences (:mod:`vesselmpc.nmea.sensors_out`, GNSS time = 
 AIS link's epoch + sim time) and the AIS sentences due (the targets as AIVDM through
 :class:`vesselmpc.ais.link.AisLink`, encoded by pyais, impaired as the scenario's
 ``[target_link]`` says) to the child's input; it applies each ``$PVMC,CMD`` from the
-child's output from the next plant step (``plant.dt``) on. Before the clock starts
+child's output from the next plant step (``plant.dt``) on. With ``[intent]`` the
+targets' route messages go out with their AIS (``!AIVDM``, :mod:`vesselmpc.sim.intent`),
+and the child's ``BBM``/``ABM`` sentences are what a transponder would transmit: read
+back, made into the AIS message of the own MMSI and delivered to the targets' planners
+(:func:`vesselmpc.nmea.binary.transponder_sentences`). Before the clock starts
 it sends the first sentences and waits for the first command. At the end the child
 gets SIGINT; its ``steps.jsonl`` and the simulator's fine grid make the run's
 record (:func:`vesselmpc.sim.runner.assemble_record`), summarised by
@@ -34,10 +38,14 @@ from vesselmpc.ais.link import AisLink, LinkConfig, link_ships
 from vesselmpc.errors import ConfigError, VesselMPCError
 from vesselmpc.live.sil_record import sil_record
 from vesselmpc.live.sockets import SentenceLog
+from vesselmpc.nmea.binary import BinaryReader, transponder_sentences
 from vesselmpc.nmea.orders import Command, parse_command
 from vesselmpc.nmea.sensors_out import sensor_sentences
+from vesselmpc.scenario.live import LiveConfig
 from vesselmpc.scenario.loader import load_scenario
+from vesselmpc.scenario.schema import Scenario
 from vesselmpc.sim import build
+from vesselmpc.sim.intent import IntentExchange, broadcast_plans, build_exchange
 from vesselmpc.sim.recording import SimulationRecord
 from vesselmpc.sim.world import Plant
 
@@ -170,7 +178,7 @@ def run_sil(source: str | Path, overrides: Sequence[str], time_factor: float, ru
     try:
         _wait_ready(child, stderr)
         link.connect()
-        log_fine = _simulate(scenario, world, link, log, time_factor)
+        log_fine, exchange = _simulate(scenario, world, link, log, time_factor)
     finally:
         code = _stop(child)
         link.close()
@@ -181,20 +189,38 @@ def run_sil(source: str | Path, overrides: Sequence[str], time_factor: float, ru
     planner = json.loads((live_dir / "planner.json").read_text())
     summary = json.loads((live_dir / "summary.json").read_text())
     record = sil_record(scenario, world, rows, log_fine, planner,
-                        backend or scenario.controller.backend)
+                        backend or scenario.controller.backend,
+                        None if exchange is None else _intent_record(exchange, summary))
     return record, summary
 
 
-def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
-              time_factor: float) -> dict[str, list[Any]]:
-    """The paced loop; the fine grid (``t``, ``x``, ``tau``, ``w`` segments)."""
+def _intent_record(exchange: IntentExchange, live: dict[str, Any]) -> dict[str, Any]:
+    """The run's intent record: the targets' messages (here) and the own ship's and
+    what its planner made of the targets' routes (the child's summary)."""
+    record = exchange.record()
+    own = live.get("intent", {})
+    record["ships"]["own ship"].update(messages=own.get("messages_sent", 0),
+                                       sentences=own.get("sentences_sent", 0))
+    record["targets"] = own.get("targets", record["targets"])
+    record["live"] = {key: value for key, value in own.items() if key != "targets"}
+    return record
+
+
+def _simulate(scenario: Scenario, world: Plant, link: _Link, log: SentenceLog,
+              time_factor: float) -> tuple[dict[str, list[Any]], IntentExchange | None]:
+    """The paced loop; the fine grid (``t``, ``x``, ``tau``, ``w`` segments) and the
+    intent exchange (None without ``[intent]``)."""
     frame = scenario.frame()
     # the scenario's AIS link (as `vesselmpc run` builds it), else an unimpaired one
     ais = build.build_link(scenario, world.targets) or AisLink(
         frame, link_ships(world.targets, classes=[t.ais_class for t in scenario.targets]),
         LinkConfig())
     epoch = ais.config.epoch
+    exchange = build_exchange(scenario, world.targets, ais, None, own_ship=False)
+    own_mmsi = (scenario.live or LiveConfig()).own_station()
+    binary = BinaryReader()
     dt = world.simulator.dt
+    per_sample = max(1, round(world.sample_time / dt))
     n_fine = max(1, round(scenario.scenario.duration / dt))
     every = max(1, round(SENSOR_INTERVAL / dt))
     fine: dict[str, list[Any]] = {"t": [], "x": [], "tau": [], "w": []}
@@ -202,12 +228,12 @@ def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
     last_step = -1
 
     def sentences(t: float) -> None:
-        lines = sensor_sentences(frame, world.state, (epoch + t) % 86400.0)
+        lines = sensor_sentences(frame, world.state, epoch + t)
         lines += ais.arrivals(t)
         link.send(lines)
         log.write(">", lines, time.monotonic())
 
-    def commands() -> None:
+    def commands(t: float) -> None:
         nonlocal tau, last_step
         for line in link.received():
             log.write("<", [line], time.monotonic())
@@ -215,12 +241,17 @@ def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
             if got is not None and got.step >= last_step:
                 last_step = got.step
                 tau = np.array([got.tau_u, got.tau_r])
+            elif exchange is not None and line.startswith("!"):  # the own transponder
+                message = binary.feed(line)
+                if message is not None:
+                    exchange.from_own_ship(t, transponder_sentences(message, own_mmsi,
+                                                                    own=False))
 
     sentences(0.0)
     end = time.monotonic() + READY_TIMEOUT
     while last_step < 0 and time.monotonic() < end:
         time.sleep(0.002)
-        commands()
+        commands(0.0)
     if last_step < 0:
         raise VesselMPCError("vesselmpc live sent no command")
     start = time.monotonic()
@@ -228,8 +259,13 @@ def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
         t = i * dt
         if i > 0 and i % every == 0:
             sentences(t)
-        commands()
+        commands(t)
+        on_sample = exchange is not None and i % per_sample == 0
+        if on_sample and exchange is not None:  # the own ship's routes to the targets
+            exchange.receive(t)
         segment = world.advance(tau, dt)
+        if on_sample and exchange is not None:  # the targets' plans of time t go out
+            broadcast_plans(exchange, t, None, world.targets)
         last = i == n_fine - 1
         for key, kept in fine.items():
             values = getattr(segment, key)
@@ -237,4 +273,4 @@ def _simulate(scenario: Any, world: Plant, link: _Link, log: SentenceLog,
         pause = start + (t + dt) / time_factor - time.monotonic()
         if pause > 0.0:
             time.sleep(pause)
-    return fine
+    return fine, exchange

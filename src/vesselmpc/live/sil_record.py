@@ -26,8 +26,9 @@ from vesselmpc.sim.world import Plant
 
 def sil_record(scenario: Scenario, world: Plant, rows: list[dict[str, Any]],
                fine: dict[str, list[Any]], planner: dict[str, Any],
-               backend: str) -> SimulationRecord:
-    """The record of the steps ``rows`` (those within the run) over the fine grid."""
+               backend: str, intent: dict[str, Any] | None = None) -> SimulationRecord:
+    """The record of the steps ``rows`` (those within the run) over the fine grid;
+    ``intent`` the intent exchange's (``vesselmpc.live.sil``)."""
     description = build.build_description(scenario)
     h = description.horizon
     fine_t = np.concatenate(fine["t"])
@@ -83,4 +84,4 @@ def sil_record(scenario: Scenario, world: Plant, rows: list[dict[str, Any]],
               for tid, hist in planner.get("labels", {}).items()}
     return assemble_record(scenario, backend, log, world, labels, planned=planned, ais=None,
                            planner={"decisions": planner.get("decisions", []),
-                                    "labels": labels}, chart={})
+                                    "labels": labels}, chart={}, intent=intent)

@@ -8,6 +8,7 @@ every sentence it reads must carry a checksum that matches.
 
 from __future__ import annotations
 
+import datetime as dt
 import math
 from collections.abc import Sequence
 
@@ -88,6 +89,24 @@ def utc_field(seconds_of_day: float) -> str:
     hours, rest = divmod(centi, 360_000)
     minutes, rest = divmod(rest, 6000)
     return f"{hours:02d}{minutes:02d}{rest // 100:02d}.{rest % 100:02d}"
+
+
+def date_field(utc_s: float) -> str:
+    """``ddmmyy`` of the UTC date of a POSIX time (s)."""
+    return dt.datetime.fromtimestamp(utc_s, tz=dt.UTC).strftime("%d%m%y")
+
+
+def parse_date(text: str) -> float | None:
+    """POSIX s of midnight UTC of a ``ddmmyy`` field (years 80-99: 1980s and 90s,
+    else 20yy), None when malformed."""
+    if len(text) != 6 or not text.isdigit():
+        return None
+    day, month, year = int(text[:2]), int(text[2:4]), int(text[4:])
+    try:
+        date = dt.datetime(year + (1900 if year >= 80 else 2000), month, day, tzinfo=dt.UTC)
+    except ValueError:
+        return None
+    return date.timestamp()
 
 
 def parse_utc(text: str) -> float | None:

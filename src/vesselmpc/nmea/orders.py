@@ -43,6 +43,7 @@ ALARMS = {
     "fail_safe": (2, "FAIL-SAFE ACTION APPLIED"),
     "sensor_lost": (3, "OWN SHIP POSITION LOST: DEAD RECKONING"),
     "deadline": (4, "CONTROL STEP MISSED ITS DEADLINE"),
+    "intent_mismatch": (5, "TARGET LEFT ITS BROADCAST ROUTE"),
 }
 """Alarm name -> (ALR identifier, text)."""
 STATUS_CODES = {"ok": "O", "rescued": "R", "fallback": "F", "last_resort": "L",
@@ -172,11 +173,12 @@ def parse_command(line: str) -> Command | None:
 
 
 def status(t: float, step: int, mode: str, misses: int, latency_ms: float, targets: int,
-           lines: int, rejected: int, dropped: int) -> str:
+           lines: int, rejected: int, dropped: int, flagged: int = 0) -> str:
     """``$PVMC,STA``: time (s), step, mode (``C`` controlling, ``D`` dead reckoning,
     ``S`` fail-safe, ``W`` waiting for a fix), deadline misses, the last step's
     fix-to-command latency (ms), targets given to the controller, lines read, lines
-    rejected (malformed, bad checksum, over-long), lines dropped (flood)."""
+    rejected (malformed, bad checksum, over-long), lines dropped (flood), targets
+    flagged for leaving their broadcast route (``[intent]``)."""
     return proprietary_sentence(["STA", f"{t:.1f}", str(step), mode, str(misses),
                                  f"{latency_ms:.1f}", str(targets), str(lines), str(rejected),
-                                 str(dropped)])
+                                 str(dropped), str(flagged)])

@@ -27,7 +27,7 @@ import numpy as np
 from vesselmpc.ais.reports import PositionReport
 from vesselmpc.conventions import KNOT, FloatArray, wrap_angle
 from vesselmpc.geodesy import LocalFrame
-from vesselmpc.nmea.framing import parse_lat_lon, parse_utc
+from vesselmpc.nmea.framing import parse_date, parse_lat_lon, parse_utc
 
 OWN_SHIP_TYPES = ("GGA", "RMC", "VTG", "HDT", "THS", "ROT")
 """The own-ship sentence types read."""
@@ -61,6 +61,8 @@ class OwnShipSensors:
     """``(r, t)``, rad/s, s."""
     utc: float | None = None
     """UTC time of day of the last fix that gave one, s after midnight."""
+    date: float | None = None
+    """Midnight UTC (POSIX s) of the date of the last RMC that gave one."""
     fix_wall: float | None = None
     """``time.monotonic()`` at the last position fix's arrival, s."""
     gnss: bool = False
@@ -150,6 +152,9 @@ def _gga(sensors: OwnShipSensors, data: list[str], t: float, wall: float) -> boo
 def _rmc(sensors: OwnShipSensors, data: list[str], t: float, wall: float) -> bool:
     if _field(data, 1) != "A" or not _gnss_fix(sensors, data, 2, t, wall):
         return False
+    date = parse_date(_field(data, 8))
+    if date is not None:
+        sensors.date = date
     return _speed_course(sensors, _field(data, 6), _field(data, 7), t, required=False)
 
 

@@ -12,12 +12,13 @@ import math
 
 from vesselmpc.conventions import KNOT, FloatArray
 from vesselmpc.geodesy import LocalFrame
-from vesselmpc.nmea.framing import lat_field, lon_field, talker_sentence, utc_field
+from vesselmpc.nmea.framing import date_field, lat_field, lon_field, talker_sentence, utc_field
 
 
 def sensor_sentences(frame: LocalFrame, state: FloatArray, utc_s: float) -> list[str]:
     """GGA, RMC, VTG, HDT, ROT of the state ``[x, y, psi, u, v, r]`` (NED, m, rad,
-    m/s, rad/s; ``u``, ``v`` over ground) at the UTC time of day ``utc_s`` (s)."""
+    m/s, rad/s; ``u``, ``v`` over ground) at UTC ``utc_s`` (POSIX s: the time of day
+    in every sentence, the date in RMC)."""
     north, east, psi, u, v, r = (float(value) for value in state[:6])
     lat, lon = frame.to_geodetic(north, east)
     v_north = u * math.cos(psi) - v * math.sin(psi)
@@ -29,7 +30,7 @@ def sensor_sentences(frame: LocalFrame, state: FloatArray, utc_s: float) -> list
     return [
         talker_sentence("GGA", [time, *position, "1", "12", "0.8", "0.0", "M", "0.0", "M",
                                 "", ""], talker="GP"),
-        talker_sentence("RMC", [time, "A", *position, sog_kn, cog_deg, "010125", "", "",
+        talker_sentence("RMC", [time, "A", *position, sog_kn, cog_deg, date_field(utc_s), "", "",
                                 "A"], talker="GP"),
         talker_sentence("VTG", [cog_deg, "T", "", "M", sog_kn, "N",
                                 f"{float(sog_kn) * 1.852:.3f}", "K", "A"], talker="GP"),

@@ -48,8 +48,16 @@ class IntentSettings(Section, path="intent"):
             the own ship's planner predicts a target from the route it broadcasts.
         period: a plan is broadcast this often, s (and at once when it changes).
         waypoints: waypoints per message (2-16, at equal time steps along the plan).
-        change_distance: a new plan that leaves the last broadcast route by more than
-            this within ``trust_horizon`` from now is broadcast at once, m.
+        change_distance: a new plan whose shape leaves the last broadcast route by more
+            than this within ``trust_horizon`` from now is sent at once, m: the two
+            are compared as a receiver uses them, both through the ship's position now
+            (a plan that only moves with the ship's own track is no change).
+        min_interval: ... but not sooner than this after the last message, s (the
+            period is not held by it).
+        broadcast: send the broadcast form (type 8, FI 27).
+        addressed_to: also send the addressed form (type 6, FI 28) to each of these
+            MMSIs (a ship does not address itself); a receiver reads an addressed
+            message only when it is its own MMSI.
         trust_horizon: a received route is used this far ahead, s.
         max_age: a route not refreshed for this long is dropped, s.
         cross_track_tolerance: a target further than this off its route is flagged, m.
@@ -65,6 +73,9 @@ class IntentSettings(Section, path="intent"):
     period: Positive = 30.0
     waypoints: Annotated[int, Field(ge=2, le=16)] = 8
     change_distance: Positive = 40.0
+    min_interval: Positive = 10.0
+    broadcast: bool = True
+    addressed_to: tuple[Annotated[int, Field(ge=0, le=999_999_999)], ...] = ()
     trust_horizon: Positive = 600.0
     max_age: Positive = 120.0
     cross_track_tolerance: Positive = 100.0

@@ -96,6 +96,11 @@ class LiveConfig(Strict):
             raise ValueError("inputs: give at least one endpoint")
         return self
 
+    def own_station(self) -> int:
+        """The own MMSI an addressed route message must name (``[intent]``):
+        ``own_mmsi``, else ``first_mmsi - 1`` (the simulated link's own ship)."""
+        return self.own_mmsi if self.own_mmsi is not None else self.first_mmsi - 1
+
     def tracker(self) -> TrackerConfig:
         """The AIS tracker's settings."""
         return TrackerConfig(stale_after=self.target_stale, own_mmsi=self.own_mmsi,

@@ -71,12 +71,17 @@ class ControlledTarget:
         self._rows = [state_row(self.simulator.state)]
 
     def step(self, t: float, own_ship: TargetTrack, duration: float) -> None:
-        """Act at ``t`` seeing the own ship as ``own_ship``, then sail ``duration`` s."""
-        x = self.simulator.state.copy()
-        seen = (own_ship,) if self.controller.planner is not None else ()
-        step = self.controller.step(t, x, targets=seen)
-        self.last_step = step
-        segment = self.simulator.advance(step.tau, duration)
+        """Act at ``t`` seeing the own ship as ``own_ship``, then sail ``duration`` s.
+
+        The controller acts once per its sample time: called more often (``vesselmpc
+        sil`` advances the world on the plant's fine grid), the target sails on with
+        its last command until the next sample is due."""
+        ts = self.controller.description.horizon.sample_time
+        if self.last_step is None or t >= self.last_step.t + ts - 1e-6:
+            x = self.simulator.state.copy()
+            seen = (own_ship,) if self.controller.planner is not None else ()
+            self.last_step = self.controller.step(t, x, targets=seen)
+        segment = self.simulator.advance(self.last_step.tau, duration)
         for tk, xk in zip(segment.t[1:], segment.x[1:], strict=True):
             self._t.append(float(tk))
             self._rows.append(state_row(xk))
