@@ -116,3 +116,27 @@ def test_a_scenario_with_an_rtz_route_and_waypoints_is_refused(
                         'type = "waypoints"\nrtz = "r.rtz"\nwaypoints = [[0, 0], [1, 1]]\n')
     assert main(["run", str(scenario), "--json"]) == 2
     assert "reference.waypoints" in error_line(capsys)
+
+
+def test_route_write_carries_the_cross_track_limits_and_reads_back(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "r.rtz").write_text(ROUTE)
+    scenario = tmp_path / "s.toml"
+    scenario.write_text('[scenario]\nname = "s"\nduration = 60.0\n'
+                        '[reference]\ntype = "waypoints"\nrtz = "r.rtz"\n')
+    run, out = tmp_path / "run", tmp_path / "planned.rtz"
+    assert main(["run", str(scenario), "--out", str(run), "--no-plots", "--json"]) == 0
+    capsys.readouterr()
+    assert main(["route", "write", str(run), "--out", str(out)]) == 0
+    written = read_rtz(out)
+    legs = written.waypoints[1:]
+    assert legs and all((w.portside_xtd, w.starboard_xtd)
+                        == pytest.approx((0.1 * NM, 0.2 * NM)) for w in legs)  # leg 1's
+    again = tmp_path / "again.rtz"
+    write_rtz(written, again)
+    assert read_rtz(again) == written  # read, write, read: the same, limits and all
+    capsys.readouterr()
+    assert main(["route", "info", str(out), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["points"][1]["leg"]["portside_xtd_nm"] == pytest.approx(0.1)
+    assert info["points"][1]["leg"]["starboard_xtd_nm"] == pytest.approx(0.2)

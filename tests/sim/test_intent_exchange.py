@@ -49,7 +49,7 @@ def test_a_broadcast_plan_arrives_as_the_route_the_planner_uses() -> None:
 
 
 def test_a_plan_goes_out_at_the_period_and_at_once_when_it_changes() -> None:
-    ex = _exchange(period=30.0, change_distance=40.0)
+    ex = _exchange(period=30.0, change_distance=40.0, min_interval=10.0, change_horizon=120.0)
     assert ex.broadcast("T1", 0.0, *_plan(0.0))
     assert not ex.broadcast("T1", 5.0, *_plan(5.0))  # the same plan, before the period
     assert ex.broadcast("T1", 30.0, *_plan(30.0))  # the period is up
@@ -61,6 +61,9 @@ def test_a_plan_goes_out_at_the_period_and_at_once_when_it_changes() -> None:
     assert not ex.broadcast("T1", 40.0, times, pos + 60.0)  # moved along, not changed
     turned = pos.copy()
     turned[10:] += np.array([60.0, 0.0])
+    far = pos.copy()
+    far[30:] += np.array([60.0, 0.0])  # 150 s ahead: beyond the change horizon
+    assert not ex.broadcast("T1", 40.0, times, far)
     assert ex.broadcast("T1", 40.0, times, turned)  # its shape changed: at once
 
 

@@ -4,8 +4,9 @@
 (cross-track limits, speeds, length) and schedule. ``write`` writes the route the own
 ship planned and sailed in a finished run (``vesselmpc run --out RUN_DIR``), with its
 manoeuvres: the own ship's track reduced to its turns (Ramer-Douglas-Peucker,
-``--tolerance`` m), each waypoint with its arrival time and the leg's mean speed,
-validated against the schema before it is written.
+``--tolerance`` m), each waypoint with its arrival time and the leg's mean speed, each
+leg with the cross-track limits of the scenario route's leg nearest its middle (a route
+read from an RTZ file with limits: ``reference.xtd_m``), validated against the schema before it is written.
 """
 
 from __future__ import annotations
@@ -57,6 +58,7 @@ def planned_route(record: Any, tolerance: float, name: str) -> Any:
     """The own ship's route of a finished run as an :class:`~vesselmpc.rtz.route.RtzRoute`
     (the module docstring)."""
     from vesselmpc.ais.link import DEFAULT_EPOCH
+    from vesselmpc.evaluation.route import signed_leg_offsets
     from vesselmpc.rtz.route import RtzRoute, RtzWaypoint
     from vesselmpc.scenario.replay import simplify
     from vesselmpc.scenario.schema import Scenario
@@ -67,17 +69,26 @@ def planned_route(record: Any, tolerance: float, name: str) -> Any:
     xy = np.asarray(record.fine_x, dtype=float)[:, :2]
     kept = simplify(xy, tolerance)
     index = [int(np.flatnonzero((xy == p).all(axis=1))[0]) for p in kept]
+    ref = record.scenario.get("reference", {})
+    limits, nominal = ref.get("xtd_m"), ref.get("waypoints")
     waypoints = []
     for k, i in enumerate(index):
         lat, lon = frame.to_geodetic(float(xy[i, 0]), float(xy[i, 1]))
         speed = None
+        xtd: tuple[float | None, float | None] = (None, None)
         if k > 0:
             j = index[k - 1]
             legs = np.hypot(*np.diff(xy[j:i + 1], axis=0).T).sum()
             speed = float(legs / max(t[i] - t[j], 1e-9))
+            if limits and nominal is not None:  # the limits of the route's nearest leg
+                middle = (xy[j] + xy[i])[None, :] / 2.0
+                leg, _ = signed_leg_offsets(middle, np.asarray(nominal, dtype=float))
+                port, starboard = limits[int(leg[0])]
+                xtd = (port, starboard)
         waypoints.append(RtzWaypoint(id=k + 1, lat_deg=lat, lon_deg=lon,
                                      name=f"WP{k + 1}", speed=speed,
-                                     eta=DEFAULT_EPOCH + float(t[i])))
+                                     eta=DEFAULT_EPOCH + float(t[i]),
+                                     portside_xtd=xtd[0], starboard_xtd=xtd[1]))
     return RtzRoute(name=name, waypoints=tuple(waypoints), vessel_name=record.own.get("vessel"))
 
 

@@ -48,12 +48,15 @@ class IntentSettings(Section, path="intent"):
             the own ship's planner predicts a target from the route it broadcasts.
         period: a plan is broadcast this often, s (and at once when it changes).
         waypoints: waypoints per message (2-16, at equal time steps along the plan).
-        change_distance: a new plan whose shape leaves the last broadcast route by more
-            than this within ``trust_horizon`` from now is sent at once, m: the two
+        change_distance: a new plan whose shape leaves the last route sent by more
+            than this within ``change_horizon`` from now is sent at once, m: the two
             are compared as a receiver uses them, both through the ship's position now
             (a plan that only moves with the ship's own track is no change).
-        min_interval: ... but not sooner than this after the last message, s (the
-            period is not held by it).
+        change_horizon: how far ahead a plan is compared with the last one sent, s
+            (at most ``trust_horizon``): a change further ahead goes out with the
+            next periodic message, before it matters to a receiver.
+        min_interval: a plan of a new decision or shape goes out at once, but not
+            sooner than this after the last message, s (the period is not held by it).
         broadcast: send the broadcast form (type 8, FI 27).
         addressed_to: also send the addressed form (type 6, FI 28) to each of these
             MMSIs (a ship does not address itself); a receiver reads an addressed
@@ -73,7 +76,8 @@ class IntentSettings(Section, path="intent"):
     period: Positive = 30.0
     waypoints: Annotated[int, Field(ge=2, le=16)] = 8
     change_distance: Positive = 40.0
-    min_interval: Positive = 10.0
+    change_horizon: Positive = 120.0
+    min_interval: Positive = 15.0
     broadcast: bool = True
     addressed_to: tuple[Annotated[int, Field(ge=0, le=999_999_999)], ...] = ()
     trust_horizon: Positive = 600.0

@@ -79,9 +79,11 @@ class RouteSender:
     """When one ship sends its plan and what (the messages; docs/intent.md).
 
     A plan goes out every ``period`` s, and at once (but not sooner than
-    ``min_interval`` s after the last message) when its shape leaves the last route
-    sent by more than ``change_distance`` m within ``trust_horizon`` s from now; both
-    compared as a receiver uses them, through the ship's position now. Each time: the
+    ``min_interval`` s after the last message) when its decision changed or its shape
+    leaves the last route sent by more than ``change_distance`` m within
+    ``change_horizon`` s from now; both compared as a receiver uses them, through the
+    ship's position now (a rolling plan whose far end slides on each step is no
+    change until the period is up). Each time: the
     broadcast form (``broadcast``) and one addressed message per MMSI of
     ``addressed_to`` but its own.
 
@@ -154,9 +156,9 @@ class RouteSender:
         if changed:
             return True
         last_t, last_p = self.last
-        # what a receiver uses: the common times within its trust horizon from now,
+        # what a receiver uses: the common times within the change horizon from now,
         # the route moved through the ship's position now
-        end = min(float(last_t[-1]), t + s.trust_horizon)
+        end = min(float(last_t[-1]), t + min(s.change_horizon, s.trust_horizon))
         common = times[(times >= max(float(last_t[0]), t)) & (times <= end)]
         if common.size == 0:
             return True
