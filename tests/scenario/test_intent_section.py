@@ -50,3 +50,13 @@ def test_a_targets_own_check_names_its_field_path() -> None:
         validate_scenario(_data(planner=True, avoid=False))
     assert err.value.field == "targets.0.planner"
     assert err.value.problem.startswith("only for a target with controller = 'nmpc'")
+
+
+def test_no_broadcast_and_no_address_is_refused() -> None:
+    data = _data()
+    data["intent"] = {"exchange": True, "broadcast": False}
+    with pytest.raises(ConfigError) as err:
+        validate_scenario(data)
+    assert err.value.field == "intent.broadcast"
+    data["intent"]["addressed_to"] = [257900001]
+    assert validate_scenario(data).intent.addressed_to == (257900001,)  # type: ignore[union-attr]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -64,6 +65,9 @@ class ScriptedController:
     tau: FloatArray = field(default_factory=lambda: np.array([1.0e5, 2.0e4]))
     planner: object | None = None
     seen: list[tuple[float, FloatArray, tuple[TargetTrack, ...]]] = field(default_factory=list)
+
+    description: Any = field(default_factory=lambda: SimpleNamespace(
+        horizon=SimpleNamespace(sample_time=5.0)))
 
     def step(self, t: float, x: FloatArray, targets: Any = ()) -> StepResult:
         self.seen.append((t, x.copy(), tuple(targets)))
@@ -177,3 +181,15 @@ def test_built_target_tracks_its_course_with_its_own_nmpc() -> None:
     assert along == pytest.approx(cfg.speed * 12 * ts, rel=0.02)
     assert abs(float(wrap_angle(end[4] - course))) < math.radians(1.0)
     assert math.hypot(end[2], end[3]) == pytest.approx(cfg.speed, rel=0.02)
+
+
+def test_stepped_finer_than_its_sample_time_it_acts_once_a_sample_and_holds_its_input(
+        ) -> None:
+    ship = KinematicShip([0.0, 0.0, 0.0, 5.0, 0.0, 0.0], dt=0.5)
+    ctl = ScriptedController()
+    tgt = target(ship, ctl)
+    for k in range(20):  # the plant's fine grid, as vesselmpc sil advances the world
+        tgt.step(0.5 * k, own_ship(), 0.5)
+    assert [t for t, _, _ in ctl.seen] == [0.0, 5.0]  # on its own 5 s grid
+    assert len(ship.commands) == 20
+    assert all(np.array_equal(c, ctl.tau) for c, _ in ship.commands)

@@ -164,3 +164,25 @@ def test_two_vesselmpc_ships_agree_the_give_way_acts_and_the_stand_on_holds() ->
     assert np.min(record.x[:, 3]) > 0.9 * 5.0  # ... and her speed
     course = np.degrees(np.arctan2(record.targets_fine[0, :, 3], record.targets_fine[0, :, 2]))
     assert np.max(course) > 90.0 + 20.0  # the give-way target turned to starboard
+
+
+@pytest.mark.slow
+@pytest.mark.acados
+def test_the_addressed_form_gives_the_same_agreement_as_the_broadcast() -> None:
+    from vesselmpc.evaluation.summary import run_summary
+    from vesselmpc.paths import resolve_scenario
+    from vesselmpc.scenario.loader import load_scenario
+    from vesselmpc.sim.runner import run_scenario
+
+    path = resolve_scenario("intent_crossing")
+    base = ["scenario.duration=900"]
+    broadcast = run_summary(run_scenario(load_scenario(path, base)))
+    addressed = run_summary(run_scenario(load_scenario(path, [
+        *base, "intent.broadcast=false", "intent.addressed_to=[257900000, 257900001]"])))
+    ships = addressed["intent"]["ships"]
+    assert ships["own ship"]["messages"] > 0 and ships["T1"]["messages"] > 0
+    assert addressed["intent"]["not_addressed"] == 0  # each to the other ship only
+    assert addressed["intent"]["targets"] == broadcast["intent"]["targets"]
+    for key in ("min_distance_m", "collision", "domain_violations", "alterations"):
+        assert addressed[key] == broadcast[key], key
+    assert addressed["targets"][0]["first_alteration"] is None  # the stand-on holds

@@ -6,7 +6,8 @@ ship planned and sailed in a finished run (``vesselmpc run --out RUN_DIR``), wit
 manoeuvres: the own ship's track reduced to its turns (Ramer-Douglas-Peucker,
 ``--tolerance`` m), each waypoint with its arrival time and the leg's mean speed, each
 leg with the cross-track limits of the scenario route's leg nearest its middle (a route
-read from an RTZ file with limits: ``reference.xtd_m``), validated against the schema before it is written.
+read from an RTZ file with limits: ``reference.xtd_m``), validated against the schema
+before it is written.
 """
 
 from __future__ import annotations

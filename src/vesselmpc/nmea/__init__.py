@@ -8,6 +8,8 @@
 - :mod:`~vesselmpc.nmea.sensors_out`: the sentences a ship's sensors send (SIL);
 - :mod:`~vesselmpc.nmea.orders`: HTC, APB, XTE, RTE/WPL, ALR, TXT and the proprietary
   ``$PVMC`` command and status sentences.
+- :mod:`~vesselmpc.nmea.binary`: BBM and ABM, binary messages (the own route) for the
+  own AIS transponder, and reading them back (SIL's transponder).
 
 docs/live.md documents every sentence field by field.
 """

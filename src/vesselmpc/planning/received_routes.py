@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike
 from pydantic import Field
 
 from vesselmpc.conventions import FloatArray
+from vesselmpc.errors import ConfigError
 from vesselmpc.planning.target_motion import TargetScenarios
 from vesselmpc.validation import Positive, Section
 
@@ -85,6 +86,12 @@ class IntentSettings(Section, path="intent"):
     cross_track_tolerance: Positive = 100.0
     time_tolerance: Positive = 30.0
     liar_turn_deg: Annotated[float, Field(gt=0.0, le=90.0)] = 30.0
+
+    def __post_init__(self) -> None:
+        super().__post_init__()  # the bounds of the annotations
+        if self.exchange and not self.broadcast and not self.addressed_to:
+            raise ConfigError("intent.broadcast", "false with no intent.addressed_to: "
+                              "nothing would be sent (give the MMSIs to address)")
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ sees the own ship exactly as the own ship sees it: position and velocity now.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -63,6 +64,7 @@ class ControlledTarget:
     simulator: Simulator
     _t: list[float] = field(init=False, repr=False)
     _rows: list[FloatArray] = field(init=False, repr=False)
+    _acted: float = field(init=False, default=-math.inf, repr=False)
     last_step: ControlStep | None = field(init=False, default=None, repr=False)
     """The NMPC's last step (its predicted trajectory: :meth:`planned_track`)."""
 
@@ -77,10 +79,11 @@ class ControlledTarget:
         sil`` advances the world on the plant's fine grid), the target sails on with
         its last command until the next sample is due."""
         ts = self.controller.description.horizon.sample_time
-        if self.last_step is None or t >= self.last_step.t + ts - 1e-6:
+        if self.last_step is None or t >= self._acted + ts - 1e-6:
             x = self.simulator.state.copy()
             seen = (own_ship,) if self.controller.planner is not None else ()
             self.last_step = self.controller.step(t, x, targets=seen)
+            self._acted = t
         segment = self.simulator.advance(self.last_step.tau, duration)
         for tk, xk in zip(segment.t[1:], segment.x[1:], strict=True):
             self._t.append(float(tk))
