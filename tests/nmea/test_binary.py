@@ -12,15 +12,18 @@ from pyais import decode
 
 from vesselmpc.ais.route_info import (
     RouteIntent,
+    encode_route,
     route_from_binary,
     route_from_message,
     waypoint_codes,
 )
+from vesselmpc.ais.tracker import TrackerConfig
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.live.intent import LiveIntent
 from vesselmpc.live.sockets import LineOutputs
 from vesselmpc.nmea.binary import BinaryReader, route_sentences, transponder_sentences
 from vesselmpc.nmea.framing import MAX_SENTENCE, checksum
+from vesselmpc.nmea.reader import NmeaReader
 from vesselmpc.planning.received_routes import IntentSettings
 
 START = dt.datetime(2024, 5, 6, 12, 54, tzinfo=dt.UTC).timestamp()
@@ -102,9 +105,18 @@ def test_a_route_addressed_to_another_station_is_counted_and_ignored() -> None:
     routes = [RouteIntent(mmsi=257900001, start_utc=START, duration_min=10, waypoints=near,
                           destination=dest) for dest in (None, OWN, 257900002)]
     routes.append(RouteIntent(mmsi=OWN, start_utc=START, duration_min=10, waypoints=near))
-    intent.take([(START + 5.0, r) for r in routes], START)
-    assert intent.counts == {"routes_received": 2, "not_addressed": 1, "own_echo": 1,
-                             "messages_sent": 0, "sentences_sent": 0}
+    reader = NmeaReader(frame, TrackerConfig())  # the live runtime's input, AIS and all
+    for route in routes:
+        for line in encode_route(route):
+            reader.feed(line.encode(), 5.0, START + 5.0, 0.0)
+    assert reader.counts.ais == sum(len(encode_route(r)) for r in routes)
+    routes.append(RouteIntent(mmsi=257900003, start_utc=START, duration_min=10,
+                              waypoints=near))  # a ship not heard
+    for line in encode_route(routes[-1]):
+        reader.feed(line.encode(), 5.0, START + 5.0, 0.0)
+    intent.take(reader.ais.decoder.take_routes(), START, lambda mmsi: mmsi == 257900001)
+    assert intent.counts == {"routes_received": 2, "not_addressed": 1, "not_tracked": 1,
+                             "own_echo": 1, "messages_sent": 0, "sentences_sent": 0}
     route = intent.routes.routes["257900001"]
     assert route.received == pytest.approx(5.0) and route.t[0] == pytest.approx(0.0)
     assert route.position[3] == pytest.approx([300.0, 150.0], abs=0.5)

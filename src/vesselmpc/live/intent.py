@@ -2,8 +2,8 @@
 
 In: the route-information messages that arrive with the AIS traffic (``!AIVDM`` type 8
 DAC 1 FI 27, and type 6 FI 28 addressed to the own MMSI; one addressed to another
-station is counted and ignored) become the targets' received routes, checked and used
-by the planner's own code (:class:`~vesselmpc.planning.received_routes.ReceivedRoutes`,
+station, or from a ship not in the track table, is counted and ignored) become the
+targets' received routes, checked and used by the planner's own code (:class:`~vesselmpc.planning.received_routes.ReceivedRoutes`,
 as ``vesselmpc run`` does): in the planner process, the routes go with its requests and
 its flags come back with its decisions. A target flagged (it left its route) raises
 the alarm ``intent_mismatch`` while it is among the tracks, a ``TXT`` and a line in
@@ -57,20 +57,26 @@ class LiveIntent:
         """The received routes (inline: the planner's; with a planner process its
         flags and counts as the child reports them)."""
         self.sender = RouteSender(settings, frame, own_mmsi, math.nan)
-        self.counts = {"routes_received": 0, "not_addressed": 0, "own_echo": 0,
-                       "messages_sent": 0, "sentences_sent": 0}
+        self.counts = {"routes_received": 0, "not_addressed": 0, "not_tracked": 0,
+                       "own_echo": 0, "messages_sent": 0, "sentences_sent": 0}
         self.announced: set[str] = set()
         """The flagged targets already reported (log, TXT)."""
 
-    def take(self, routes: Sequence[tuple[float, RouteIntent]], start_utc: float) -> None:
+    def take(self, routes: Sequence[tuple[float, RouteIntent]], start_utc: float,
+             tracked: Callable[[int], bool]) -> None:
         """The route messages decoded since the last step (``(received UTC s, route)``)
-        to the planner; ``start_utc`` is the live clock's 0."""
+        to the planner; ``start_utc`` is the live clock's 0; ``tracked``: whether an
+        MMSI is in the AIS track table (a route from a ship not tracked could not be
+        checked: it is counted and dropped, so the routes kept stay bounded)."""
         for received_utc, intent in routes:
             if intent.mmsi == self.own_mmsi:
                 self.counts["own_echo"] += 1
                 continue
             if not intent.is_for(self.own_mmsi):
                 self.counts["not_addressed"] += 1
+                continue
+            if not tracked(intent.mmsi):
+                self.counts["not_tracked"] += 1
                 continue
             tid = self._target_id(intent.mmsi)
             route = received_route(intent, received_utc, self.frame, start_utc)

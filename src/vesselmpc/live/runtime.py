@@ -272,8 +272,10 @@ class LiveRuntime:
             fix_wall = own.fix_wall or time.monotonic()
             tracks = self._tracks(t, state) if state is not None else []
             routes = self.reader.ais.decoder.take_routes()  # never piling up
-        if self.intent is not None:
-            self.intent.take(routes, self._ais_epoch())
+            if self.intent is not None:
+                tracker = self.reader.ais.tracker
+                self.intent.take(routes, self._ais_epoch(),
+                                 lambda mmsi: tracker.track(mmsi) is not None)
         return state, math.inf if age is None else age, fix_wall, tracks
 
     def _tracks(self, t: float, state: FloatArray) -> list[TargetTrack]:
