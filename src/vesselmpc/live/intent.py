@@ -3,8 +3,9 @@
 In: the route-information messages that arrive with the AIS traffic (``!AIVDM`` type 8
 DAC 1 FI 27, and type 6 FI 28 addressed to the own MMSI; one addressed to another
 station, or from a ship not in the track table, is counted and ignored) become the
-targets' received routes, checked and used by the planner's own code (:class:`~vesselmpc.planning.received_routes.ReceivedRoutes`,
-as ``vesselmpc run`` does): in the planner process, the routes go with its requests and
+targets' received routes, checked and used by the planner's own code
+(:class:`~vesselmpc.planning.received_routes.ReceivedRoutes`, as ``vesselmpc run``
+does): in the planner process, the routes go with its requests and
 its flags come back with its decisions. A target flagged (it left its route) raises
 the alarm ``intent_mismatch`` while it is among the tracks, a ``TXT`` and a line in
 ``live.log``.
