@@ -12,12 +12,14 @@ from pyais import decode
 
 from vesselmpc.ais.route_info import (
     RouteIntent,
+    RouteMessageError,
     encode_route,
     route_from_binary,
     route_from_message,
     waypoint_codes,
 )
 from vesselmpc.ais.tracker import TrackerConfig
+from vesselmpc.errors import ConfigError
 from vesselmpc.geodesy import LocalFrame
 from vesselmpc.live.intent import LiveIntent
 from vesselmpc.live.sockets import LineOutputs
@@ -120,3 +122,17 @@ def test_a_route_addressed_to_another_station_is_counted_and_ignored() -> None:
     route = intent.routes.routes["257900001"]
     assert route.received == pytest.approx(5.0) and route.t[0] == pytest.approx(0.0)
     assert route.position[3] == pytest.approx([300.0, 150.0], abs=0.5)
+
+
+def test_the_most_waypoints_a_setting_allows_fit_both_forms() -> None:
+    many = tuple((58.0 + 0.001 * i, 10.0) for i in range(15))
+    for destination in (None, 257900001):
+        intent = RouteIntent(mmsi=OWN, start_utc=START, duration_min=10, waypoints=many,
+                             destination=destination)
+        assert len(route_sentences(intent, 0)) <= 9
+    with pytest.raises(ConfigError):
+        IntentSettings(waypoints=16)
+    sixteen = RouteIntent(mmsi=OWN, start_utc=START, duration_min=10,
+                          waypoints=(*many, (58.1, 10.0)), destination=257900001)
+    with pytest.raises(RouteMessageError):  # 957 bits of data: more than five slots
+        route_sentences(sixteen, 0)

@@ -31,7 +31,7 @@ def test_a_valid_intent_section_builds_its_settings() -> None:
      "targets.0.intent"),
     ({"collision": {"domain": "circle", "mode": "source"}}, "intent.exchange"),
     ({"target": {"planner": True, "avoid": False}}, "targets.0.planner: only"),
-    ({"intent": {"waypoints": 17}}, "intent.waypoints"),
+    ({"intent": {"waypoints": 16}}, "intent.waypoints"),
     ({"intent": {"periodd": 3}}, "intent.periodd"),
 ])
 def test_what_cannot_work_is_an_error_naming_the_field(change: dict[str, Any],

@@ -34,8 +34,9 @@ from vesselmpc.ais.route_info import (
 )
 from vesselmpc.nmea.framing import MAX_SENTENCE, TALKER, checksum
 
-BINARY_BITS = {"BBM": 952, "ABM": 936}
-"""Most binary data bits of a message (8 broadcast, 6 addressed) in five slots."""
+BINARY_BITS = {"BBM": 952, "ABM": 920}
+"""Most binary data bits (with the application identifier) of message 8 (broadcast)
+and message 6 (addressed), five slots (ITU-R M.1371)."""
 CHANNEL_BOTH = 3
 """Field 'AIS channel': 3 both channels (0 no preference, 1 A, 2 B)."""
 MAX_PENDING = 16

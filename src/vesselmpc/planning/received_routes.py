@@ -48,7 +48,9 @@ class IntentSettings(Section, path="intent"):
         exchange: every ship that runs vesselmpc broadcasts its planned route and
             the own ship's planner predicts a target from the route it broadcasts.
         period: a plan is broadcast this often, s (and at once when it changes).
-        waypoints: waypoints per message (2-16, at equal time steps along the plan).
+        waypoints: waypoints per message (2-15, at equal time steps along the plan;
+            the circular allows 16, but 16 do not fit the five slots of a message:
+            binary data of at most 952 bits for message 8 and 920 for message 6).
         change_distance: a new plan whose shape leaves the last route sent by more
             than this within ``change_horizon`` from now is sent at once, m: the two
             are compared as a receiver uses them, both through the ship's position now
@@ -75,7 +77,7 @@ class IntentSettings(Section, path="intent"):
 
     exchange: bool = True
     period: Positive = 30.0
-    waypoints: Annotated[int, Field(ge=2, le=16)] = 8
+    waypoints: Annotated[int, Field(ge=2, le=15)] = 8
     change_distance: Positive = 40.0
     change_horizon: Positive = 120.0
     min_interval: Positive = 15.0
