@@ -6,7 +6,8 @@ Each step ``k`` runs at ``t_k = k * sample_time`` on the live clock
 ``live.max_targets`` within ``live.target_range``); its command leaves first, then
 the orders, the route and the alarms (:mod:`vesselmpc.live.bridge`). The COLREGs
 planner runs in its own process (:mod:`vesselmpc.live.planner_process`): the step
-uses its latest decision and never waits.
+uses its latest decision and never waits. With ``[intent]`` the targets' route
+messages go to the planner and the own route out (:mod:`vesselmpc.live.intent`).
 
 Timing: a step waits for the position fix of its own time (GNSS time ``t_k``), at
 most until ``t_k`` plus half the deadline on the live clock, then dead-reckons the
