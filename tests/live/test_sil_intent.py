@@ -42,3 +42,18 @@ def test_sil_flags_the_liar_with_an_alarm_and_sends_the_own_route(
                                                               ).read_text()
     after = {p.pid for p in psutil.Process().children(recursive=True)}
     assert after <= before  # the live child and its planner process are gone
+
+
+def test_sil_two_ship_exchange_reaches_the_targets_planner(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from vesselmpc.sim.recording import SimulationRecord
+
+    out = tmp_path / "sil"
+    assert main(["sil", "intent_crossing", "--time-factor", "20", "--json", "--no-plots",
+                 "--out", str(out), "--set", "scenario.duration=300"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["targets"][0]["intent_mismatch"] is None
+    assert summary["intent"]["targets"]["T1"]["plans_on_route"] > 0  # live used T1's
+    seen = SimulationRecord.load(out).intent["own_ship_seen_by"]["T1"]  # type: ignore[index]
+    assert seen["routes_received"] >= 300.0 / 30.0 - 1  # the BBM, as transmitted
+    assert seen["plans_on_route"] > 0 and seen["intent_mismatch"] is None
