@@ -93,12 +93,17 @@ def test_route_info_json_is_one_document(tmp_path: Path,
     assert info["points"][1]["leg"]["planned_speed_kn"] == pytest.approx(10.0)
 
 
+def _rtz_scenario(folder: Path, duration: float, more: str = "") -> Path:
+    """A scenario whose route is :data:`ROUTE` (``more``: further reference keys)."""
+    (folder / "r.rtz").write_text(ROUTE)
+    scenario = folder / "s.toml"
+    scenario.write_text(f'[scenario]\nname = "s"\nduration = {duration}\n'
+                        f'[reference]\ntype = "waypoints"\nrtz = "r.rtz"\n{more}')
+    return scenario
+
+
 def test_a_scenario_takes_its_route_from_an_rtz_file(tmp_path: Path) -> None:
-    (tmp_path / "r.rtz").write_text(ROUTE)
-    scenario = tmp_path / "s.toml"
-    scenario.write_text('[scenario]\nname = "s"\nduration = 10.0\n'
-                        '[reference]\ntype = "waypoints"\nrtz = "r.rtz"\n')
-    s = load_scenario(scenario)
+    s = load_scenario(_rtz_scenario(tmp_path, 10.0))
     assert s.origin is not None and (s.origin.lat_deg, s.origin.lon_deg) == (58.76, 10.49)
     assert s.reference.type == "waypoints"
     np.testing.assert_allclose(s.reference.waypoints[0], [0.0, 0.0], atol=1e-6)
@@ -110,20 +115,14 @@ def test_a_scenario_takes_its_route_from_an_rtz_file(tmp_path: Path) -> None:
 
 def test_a_scenario_with_an_rtz_route_and_waypoints_is_refused(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    (tmp_path / "r.rtz").write_text(ROUTE)
-    scenario = tmp_path / "s.toml"
-    scenario.write_text('[scenario]\nname = "s"\nduration = 10.0\n[reference]\n'
-                        'type = "waypoints"\nrtz = "r.rtz"\nwaypoints = [[0, 0], [1, 1]]\n')
+    scenario = _rtz_scenario(tmp_path, 10.0, "waypoints = [[0, 0], [1, 1]]\n")
     assert main(["run", str(scenario), "--json"]) == 2
     assert "reference.waypoints" in error_line(capsys)
 
 
 def test_route_write_carries_the_cross_track_limits_and_reads_back(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    (tmp_path / "r.rtz").write_text(ROUTE)
-    scenario = tmp_path / "s.toml"
-    scenario.write_text('[scenario]\nname = "s"\nduration = 60.0\n'
-                        '[reference]\ntype = "waypoints"\nrtz = "r.rtz"\n')
+    scenario = _rtz_scenario(tmp_path, 60.0)
     run, out = tmp_path / "run", tmp_path / "planned.rtz"
     assert main(["run", str(scenario), "--out", str(run), "--no-plots", "--json"]) == 0
     capsys.readouterr()
