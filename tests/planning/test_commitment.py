@@ -102,11 +102,14 @@ def test_no_turn_to_port_towards_a_head_on_ship_before_she_is_past() -> None:
     rel = rows[:, 0:2] - x[:, 0:2]
     closing = np.einsum("ij,ij->i", rel, rows[:, 2:4] - x[:, 3:4] * np.stack(
         [np.cos(x[:, 2]), np.sin(x[:, 2])], axis=1)) < 0.0
-    assert _alterations(decisions)[0][0] >= math.radians(20.0) - 1e-9
-    assert len(_alterations(decisions)) == 1
+    alterations = _alterations(decisions)
+    assert alterations[0][0] >= math.radians(20.0) - 1e-9
+    # once she is abaft the beam, at most the route's course until she is clear
+    assert alterations[1:] in ([], [(0.0, 1.0)])
     assert np.all(x[closing, 2] >= -1e-6)
     i_cpa = int(np.argmin(np.hypot(rel[:, 0], rel[:, 1])))
-    assert x[i_cpa, 2] > 0.0  # at her CPA still to starboard of the route's course
+    # at her CPA not to port of the route's course, and to starboard of the route
+    assert x[i_cpa, 2] >= -1e-6 and x[i_cpa, 1] > 100.0
 
 
 def test_an_alteration_waits_while_a_readily_apparent_one_would_pass_far_wider() -> None:
@@ -177,3 +180,57 @@ def test_one_passing_distance_acts_on_a_ship_passing_inside_it() -> None:
     assert not any(d.manoeuvring for d in decisions)
     dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
     assert dist.min() >= 100.0 + s.give_way_pass_margin
+
+
+def _planner_of(n: int, **settings: object) -> ScenarioPlanner:
+    return ScenarioPlanner(Route([[0.0, 0.0], [30000.0, 0.0]]), U,
+                           [PlannerTarget(f"T{i + 1}", radius=40.0) for i in range(n)],
+                           own_radius=40.0, safety_distance=20.0,
+                           settings=PlannerSettings(**settings))  # type: ignore[arg-type]
+
+
+def test_a_stand_on_ship_keeps_course_until_a_give_way_alteration_is_due() -> None:
+    # T1 crosses from port on a collision course (own ship stands on) and enters
+    # the action window first; T2, head-on, is engaged with her from 6.9 km off.
+    # Own ship keeps course and speed (rule 17(a)(i)) until the alteration for T2
+    # is due (her pass within action_tcpa, she within give_way_due_range), then
+    # alters to starboard once, readily apparent
+    s = PlannerSettings()
+    stand_on = _crossing(90.0, U, 570.0)
+    head_on = _crossing(180.0, U, 700.0)
+
+    def both(t: float) -> np.ndarray:
+        return np.vstack([stand_on(t), head_on(t)])
+    _t, x, rows, decisions = follow(_planner_of(2), both, 900.0, STEP,
+                                   np.array([0.0, 0.0, 0.0, U, 0.0, 0.0]))
+    engaged = next(i for i, d in enumerate(decisions) if "T2" in d.engaged)
+    first = next(i for i, d in enumerate(decisions) if d.manoeuvring)
+    rng = np.hypot(*(rows[:, 1, 0:2] - x[:, 0:2]).T)
+    assert rng[engaged] > s.give_way_due_range  # grouped from further off
+    assert first > engaged
+    assert rng[first] <= s.give_way_due_range + 2.0 * U * STEP
+    assert np.all(np.abs(x[:first + 1, 2]) < 1e-6)  # course kept until then
+    alterations = _alterations(decisions)
+    assert alterations[0][0] >= math.radians(30.0) - 1e-9
+    assert alterations[1:] in ([], [(0.0, 1.0)])  # T2 abaft the beam: the route's course
+
+
+def test_an_overtaking_ship_steadies_on_a_parallel_track_past_the_slower_one() -> None:
+    # own ship overtakes a ship 1.5 m/s slower on her route (Imazu case 3): one
+    # starboard alteration opens the passing distance, then a parallel track past
+    # her, not the alteration held for the ten minutes of the overtaking (which led
+    # 1.7 km off the route)
+    s = PlannerSettings()
+
+    def slow(t: float) -> np.ndarray:
+        return np.array([[1350.0 + 3.5 * t, 0.0, 3.5, 0.0, 0.0]])
+    _t, x, rows, decisions = _follow(_planner(), slow, 1500.0)
+    dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
+    assert dist.min() >= 100.0 + 0.5 * s.pass_margin
+    alterations = _alterations(decisions)
+    assert alterations[0][0] >= math.radians(30.0) - 1e-9
+    assert any("parallel track" in d.reason for d in decisions)
+    assert alterations[1:] == [(0.0, 1.0)]  # the parallel track, nothing else
+    assert np.abs(x[:, 1]).max() < 2.0 * (100.0 + s.pass_margin)
+    i_cpa = int(np.argmin(dist))
+    assert not decisions[-1].manoeuvring and x[i_cpa, 0] < x[-1, 0]

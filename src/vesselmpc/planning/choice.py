@@ -71,7 +71,19 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         pred, s, route, route_deviation=commit)
     trans = costs.transition(b.offsets, b.factors, current, b.nominal, s)
     total = risk + rules + dev + trans
-    if commit:
+    # own ship overtaking, and no other duty: once the alteration has opened the
+    # passing distance she steadies on a parallel track past the overtaken ship
+    # (rule 13 keeps her clear until finally past and clear; a 30 deg alteration
+    # held past a ship 1.5 m/s slower led 1.7 km off the route, Imazu case 3)
+    overtaking = bool(engaged) and all(situations[k] is Situation.OVERTAKING
+                                       for k in engaged)
+    abaft = _head_on_abaft(engaged, situations, rows, start) if commit else []
+    # once taken for head-on ships abaft the beam, the parallel track is theirs until
+    # they are past and clear (seen from the route's course they are forward of the
+    # beam again)
+    steadied = current == b.parallel_index and bool(engaged) and all(
+        situations[k] is Situation.HEAD_ON for k in engaged)
+    if commit and not overtaking and not abaft and not steadied:
         # no parallel track: the alteration is held until past and clear, not
         # stepped back to the old heading beside the ships it was made for
         total[b.parallel_index] = np.inf
@@ -124,7 +136,10 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         n = b.nominal_index
         wide = all(geo.min_distance[n, k] >= float(geo.contact[n, k, geo.cpa_index[n, k]])
                    + 2.0 * s.pass_margin for k in engaged)
-        if commit or not (wide and rules[n] == 0.0):
+        # overtaking alone: the route may be taken back while it passes the
+        # overtaken ship with the passing distance (the return is predicted)
+        back = overtaking and _keeps_passes(geo, n, engaged, margins, shortfall=0.0)
+        if (commit and not back) or not (commit or (wide and rules[n] == 0.0)):
             total[n] = np.inf
         if near_land and b.factors[current] < 1.0 and np.isfinite(total[current]):
             # near land a speed reduction (the action when the chart blocks the
@@ -142,12 +157,37 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
             total = np.where(faster & ~clear, np.inf, total)
     best = int(np.argmin(total))
     note = ""
+    if commit and current == b.nominal_index and best != current:
+        waiting = _stand_on_first(engaged, labels, ids)
+        if waiting:
+            best, note = b.nominal_index, waiting
     if commit:
         best, held, note = _committed(best, total, risk, pred, current, wrong_side,
                                       [ids[k] for k in changed], b, s,
-                                      _keeps_passes(geo, current, engaged, margins))
+                                      _keeps_passes(geo, current, [
+                                          k for k in engaged if not trusted[k]], margins))
         if current == b.nominal_index and best != current and not near_land:
             best, note = _stand_by(best, geo, pred, engaged, situations, margins, b, s)
+        p = b.parallel_index
+        route_n = b.nominal_index
+        if overtaking and held and np.isfinite(total[route_n]) \
+                and risk[route_n] < s.weights.clearance \
+                and _keeps_passes(geo, route_n, engaged, margins, shortfall=0.0):
+            best, held, note = route_n, False, (" (the route passes the overtaken ship wide "
+                                          "enough: return to the route)")
+        elif overtaking and held and current != p and b.offsets[current] != 0.0 \
+                and np.isfinite(total[p]) and risk[p] < s.weights.clearance \
+                and _keeps_passes(geo, p, engaged, margins, shortfall=0.0):
+            best, held, note = p, False, " (steady on a parallel track past the overtaken ship)"
+        if abaft and held and b.offsets[current] > 0.0 \
+                and np.isfinite(total[p]) and risk[p] < s.weights.clearance \
+                and _keeps_passes(geo, p, engaged, margins):
+            # a head-on ship abaft the beam is past: back to the route's course
+            # (not towards the route) until she is clear, so that at her CPA the
+            # ships pass port to port on their courses (rule 14)
+            best, held, note = p, False, (f" ({', '.join(ids[k] for k in abaft)} abaft "
+                                          "the beam: the route's course until past and "
+                                          "clear)")
     else:
         held = (current != b.nominal_index and t - since < s.hold_time
                 and not wrong_side and np.isfinite(total[current])
@@ -169,6 +209,45 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     reason = (f"{names}: {what} (planned pass {chosen_pass:.0f} m; on the route "
               f"{nominal_pass:.0f} m){' [held]' if held else ''}{note}")
     return best, reason, float(total[best])
+
+
+ABAFT_BEAM = math.radians(95.0)
+"""A head-on ship is abaft own beam once her relative bearing from own course is at
+least this, rad (past: own ship may come back to the route's course)."""
+
+
+def _head_on_abaft(engaged: list[int], situations: list[Situation], rows: FloatArray,
+                   start: OwnStart) -> list[int]:
+    """The engaged head-on ships, when each is abaft own beam on own present course
+    (:data:`ABAFT_BEAM`) and every engaged ship is head-on; else []."""
+    if not engaged or any(situations[k] is not Situation.HEAD_ON for k in engaged):
+        return []
+    for k in engaged:
+        rel = rows[k, 0:2] - np.array([start.north, start.east])
+        if abs(wrap_angle(math.atan2(rel[1], rel[0]) - start.course)) < ABAFT_BEAM:
+            return []
+    return list(engaged)
+
+
+def _stand_on_first(engaged: list[int], labels: list[Label], ids: Sequence[str]) -> str:
+    """A note when own ship, stand-on to an engaged ship that is not yet free to act
+    (rule 17(a)(i)), keeps her course and speed because none of the ships she gives
+    way to is due yet (:attr:`~vesselmpc.planning.labels.Label.due`: they are engaged
+    with the stand-on ship from further off, one decision for the conflict); else "".
+
+    The give-way alteration comes when the first of them is due (rule 16, early):
+    from then on the stand-on duty yields to the duty to keep out of the way
+    (rule 17(a)(i) binds "where one of two vessels is to keep out of the way"); made
+    before, it is a stand-on ship leaving her course and speed with no ship yet to
+    give way to."""
+    stand_on = [k for k in engaged
+                if labels[k].situation.stand_on and not labels[k].stand_on_free]
+    give_way = [k for k in engaged if labels[k].situation.give_way]
+    if not stand_on or not give_way or any(labels[k].due for k in give_way):
+        return ""
+    return (f" (stand-on to {', '.join(ids[k] for k in stand_on)}: course and speed "
+            f"kept until the alteration for {', '.join(ids[k] for k in give_way)} is "
+            "due)")
 
 
 STAND_BY_EXCESS = 1.15
@@ -208,12 +287,12 @@ enter the domain of any ship."""
 
 
 def _keeps_passes(geo: costs.Geometry, current: int, engaged: list[int],
-                  margins: FloatArray) -> bool:
-    """The behaviour ``current`` passes every engaged ship within
-    :data:`HOLD_SHORTFALL` of its passing distance."""
+                  margins: FloatArray, shortfall: float = HOLD_SHORTFALL) -> bool:
+    """The behaviour ``current`` passes every engaged ship within ``shortfall`` (a
+    share of the margin) of its passing distance."""
     for k in engaged:
         contact = float(geo.contact[current, k, geo.cpa_index[current, k]])
-        wanted = contact + (1.0 - HOLD_SHORTFALL) * float(margins[k])
+        wanted = contact + (1.0 - shortfall) * float(margins[k])
         if float(geo.min_distance[current, k]) < wanted:
             return False
     return True

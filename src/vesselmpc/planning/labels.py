@@ -37,6 +37,10 @@ class Label:
     # the target's course over ground (rad) and speed (m/s) when labelled: a give-way
     # ship that has kept both has not acted (rule 17(a)(ii))
     seen: tuple[float, float] | None = None
+    # a give-way duty (head-on, crossing give-way, overtaking) that is due: the
+    # target's pass has been within action_tcpa with the target within
+    # give_way_due_range, not only grouped with another from further off
+    due: bool = False
     history: list[tuple[float, str]] = field(default_factory=list)
 
 
@@ -67,11 +71,12 @@ def behaviour_changed(row: FloatArray, seen: tuple[float, float] | None,
 
 
 def committed(settings: PlannerSettings, labels: list[Label]) -> bool:
-    """The committed manoeuvre applies: ``manoeuvre = "committed"`` and no stand-on
-    ship engaged (with one, the earlier choice, built with the rule-17(c) floors and
-    releases, decides)."""
-    return settings.manoeuvre == "committed" and not any(
-        lab.situation.stand_on for lab in labels)
+    """The committed manoeuvre applies: ``manoeuvre = "committed"`` (whatever ships
+    are engaged: a stand-on ship in the encounter keeps its rule-17 floors and
+    releases, and the alteration made for the others is held as theirs is).
+    ``labels`` is kept for the callers' symmetry with :func:`pass_margin`."""
+    del labels
+    return settings.manoeuvre == "committed"
 
 
 def pass_margin(settings: PlannerSettings, situation: Situation) -> float:
@@ -191,6 +196,9 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
                     else situation
                 lab.stand_on_free = False
                 lab.seen = motion(rows[k])
+                lab.due = lab.situation.give_way and at_risk(
+                    s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa,
+                    s.give_way_due_range, margin=m)
                 # rule 17(c) binds "in a crossing situation" only: a ship being
                 # overtaken may turn to port out of the overtaker's way (rule 17(a)(ii))
                 lab.floor = heading if lab.situation is Situation.CROSSING_STAND_ON \
@@ -201,6 +209,11 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
             elif not lab.history:
                 lab.history.append((t, Situation.SAFE.value))
             continue
+        if lab.situation.give_way and not lab.due:
+            lab.due = at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa,
+                              s.give_way_due_range,
+                              margin=pass_margin(s, lab.situation) if commit
+                              else s.pass_margin)
         if lab.situation.stand_on and not lab.stand_on_free:
             soon = t_rel[i_cpa] <= s.stand_on_action_tcpa and (
                 rng <= s.stand_on_action_range
@@ -259,6 +272,7 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
         if (std and not again and not ahead) or clear_anyway or floor_clear:
             lab.situation = Situation.SAFE
             lab.stand_on_free = False
+            lab.due = False
             lab.floor = math.nan
             lab.history.append((t, Situation.SAFE.value))
             changed = True

@@ -24,7 +24,7 @@ import numpy as np
 
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.colav.colregs import ColregsConfig, Situation
-from vesselmpc.conventions import BoolArray, FloatArray, IntArray
+from vesselmpc.conventions import BoolArray, FloatArray, IntArray, wrap_angle
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
@@ -134,6 +134,8 @@ class ScenarioPlanner:
         # (or when they joined it): a change beyond the thresholds lets the
         # committed manoeuvre be decided again
         self._seen: dict[int, tuple[float, float]] = {}
+        # per target: forward of own beam at this step's start (for _cpa_past)
+        self._forward: BoolArray = np.zeros(len(self.targets), dtype=bool)
         self._floors = StandOnFloors(route, self.route_speed, self.domains, self._labels,
                                      self.settings)
         self.decisions: list[Decision] = []
@@ -194,6 +196,9 @@ class ScenarioPlanner:
                               f"{rows.shape[0]}")
         s = self.settings
         start = self._start(own_state)
+        rel = rows[:, 0:2] - np.array([start.north, start.east])[None, :]
+        self._forward = np.abs(wrap_angle(np.arctan2(rel[:, 1], rel[:, 0])
+                                          - start.course)) < 0.5 * math.pi
         t_rel = np.arange(s.steps + 1) * s.time_step
         self._motion.observe(t, rows)  # constant velocity, or a turn in progress
         # every target's prediction, and the further hypotheses of a turning one (the
@@ -359,11 +364,18 @@ class ScenarioPlanner:
 
     def _cpa_past(self, engaged: list[int]) -> BoolArray:
         """``(K,)`` the engaged targets clear only once their CPA is past (head-on
-        and give-way crossing ships, ``manoeuvre = "committed"``: :func:`simulate`)."""
+        and crossing ships, ``manoeuvre = "committed"``: :func:`simulate`)."""
         if not committed(self.settings, self._labels):
             return np.zeros(len(engaged), dtype=bool)
+        # a crossing stand-on ship forward of the beam is on own port bow: the
+        # return to the route, a turn to port, waits for her CPA too (rule 17(c));
+        # abaft the beam (converging from the port quarter, she may never draw
+        # ahead) the return waits only until it passes astern of her or the range
+        # opens, as for the other stand-on ships
         return np.array([self._labels[i].situation in (Situation.HEAD_ON,
                                                        Situation.CROSSING_GIVE_WAY)
+                         or (self._labels[i].situation is Situation.CROSSING_STAND_ON
+                             and bool(self._forward[i]))
                          for i in engaged], dtype=bool)
 
     def _simulate(self, start: OwnStart, hold: float, scen: TargetScenarios,

@@ -115,6 +115,15 @@ class PlannerSettings(Section, path="collision.planner"):
             engagement (rule 16, early; waiting until 320 s cost the rule-14 to -16
             scores 0.03-0.16 on ``random_200`` runs 0-15 for 50 m of median Imazu
             route deviation, docs/planning.md).
+        give_way_due_range: while a stand-on ship is engaged (and not yet free to
+            act), own ship keeps her course and speed (rule 17(a)(i)) until one of the
+            ships she gives way to (head-on, crossing give-way, overtaking; engaged
+            with the stand-on ship from further off, ``group_tcpa``) has its pass
+            within ``action_tcpa`` and is within this range, m: from then on the duty
+            to keep out of the way comes first. 5000 m is the risk-of-collision range
+            of the scoring (SPEC section 7): a give-way alteration made before it,
+            with only a stand-on ship in the action window, is a stand-on ship
+            leaving course and speed (random_200 runs 0, 6, 16, 34: rule-17 score 0).
         min_give_way_offset: smallest first course offset while a crossing give-way or
             an overtaken target is engaged (readily apparent, rules 8(b), 16), rad.
         min_head_on_offset: the same for a head-on target (rule 14), rad.
@@ -170,6 +179,7 @@ class PlannerSettings(Section, path="collision.planner"):
     pass_margin: NonNegative = 150.0
     give_way_pass_margin: NonNegative = 400.0
     latest_action_tcpa: NonNegative = 600.0
+    give_way_due_range: Positive = 5000.0
     min_give_way_offset: NonNegative = math.radians(30.0)
     min_head_on_offset: NonNegative = math.radians(20.0)
     stand_on_action_tcpa: NonNegative = 240.0

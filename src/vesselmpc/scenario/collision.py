@@ -66,8 +66,10 @@ class PlannerConfig(Strict):
     wider, until ``latest_action_tcpa`` s before the pass; never at the default, 600 s);
     while one is,
     every target whose pass does so within ``group_tcpa`` s (at any range) is engaged
-    with it. Course alterations are at least ``min_give_way_offset_deg`` (crossing
-    give-way, overtaking) and
+    with it (while a stand-on ship is engaged and not yet free to act, own ship keeps
+    her course and speed until one of the ships she gives way to has its pass within
+    ``action_tcpa`` s and is within ``give_way_due_range`` m). Course alterations are
+    at least ``min_give_way_offset_deg`` (crossing give-way, overtaking) and
     ``min_head_on_offset_deg`` (head-on); a stand-on ship acts only when the pass is
     ``stand_on_action_tcpa`` s away and the target within ``stand_on_action_range`` m
     (or the pass half that time away) (rule 17(a)(ii)/(b)). ``turn_rate_deg_s``,
@@ -104,6 +106,7 @@ class PlannerConfig(Strict):
     pass_margin: NonNegative = 150.0
     give_way_pass_margin: NonNegative = 400.0
     latest_action_tcpa: NonNegative = 600.0
+    give_way_due_range: Positive = 5000.0
     min_give_way_offset_deg: AlterationDeg = 30.0
     min_head_on_offset_deg: AlterationDeg = 20.0
     stand_on_action_tcpa: NonNegative = 240.0

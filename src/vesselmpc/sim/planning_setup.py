@@ -71,7 +71,7 @@ def planner_settings(cfg: PlannerConfig) -> PlannerSettings:
         speed_factors=tuple(cfg.speed_factors), action_tcpa=cfg.action_tcpa,
         action_range=cfg.action_range, group_tcpa=cfg.group_tcpa,
         pass_margin=cfg.pass_margin, give_way_pass_margin=cfg.give_way_pass_margin,
-        latest_action_tcpa=cfg.latest_action_tcpa,
+        latest_action_tcpa=cfg.latest_action_tcpa, give_way_due_range=cfg.give_way_due_range,
         min_give_way_offset=math.radians(cfg.min_give_way_offset_deg),
         min_head_on_offset=math.radians(cfg.min_head_on_offset_deg),
         stand_on_action_tcpa=cfg.stand_on_action_tcpa,
