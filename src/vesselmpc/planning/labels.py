@@ -71,12 +71,16 @@ def behaviour_changed(row: FloatArray, seen: tuple[float, float] | None,
 
 
 def committed(settings: PlannerSettings, labels: list[Label]) -> bool:
-    """The committed manoeuvre applies: ``manoeuvre = "committed"`` (whatever ships
-    are engaged: a stand-on ship in the encounter keeps its rule-17 floors and
-    releases, and the alteration made for the others is held as theirs is).
-    ``labels`` is kept for the callers' symmetry with :func:`pass_margin`."""
-    del labels
-    return settings.manoeuvre == "committed"
+    """The committed manoeuvre applies: ``manoeuvre = "committed"`` and own ship gives
+    way to an engaged ship (head-on, crossing give-way, overtaking), with or without
+    stand-on ships engaged beside it (they keep their rule-17 floors and releases).
+    With only stand-on ships engaged the earlier choice decides: its floors and
+    releases were built for rule 17 (held to a stand-on ship's CPA, a 30 deg
+    alteration made for a head-on ship ran 2.9 km off the route beside a crossing
+    ship converging from the port quarter that never drew ahead, Imazu case 13)."""
+    return settings.manoeuvre == "committed" and (
+        any(lab.situation.give_way for lab in labels)
+        or not any(lab.situation.stand_on for lab in labels))
 
 
 def pass_margin(settings: PlannerSettings, situation: Situation) -> float:

@@ -174,7 +174,7 @@ class PlannerSettings(Section, path="collision.planner"):
     course_offsets: tuple[float, ...] = field(default_factory=_default_offsets)
     speed_factors: tuple[float, ...] = (1.0, 0.5, 0.0)
     action_tcpa: Positive = 580.0
-    action_range: Positive = 4500.0
+    action_range: Positive = 5000.0
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
     give_way_pass_margin: NonNegative = 400.0

@@ -101,7 +101,7 @@ class PlannerConfig(Strict):
     speed_factors: Annotated[list[Annotated[float, Field(ge=0.0, le=1.0)]],
                              Field(min_length=1, max_length=5)] = [1.0, 0.5, 0.0]
     action_tcpa: Positive = 580.0
-    action_range: Positive = 4500.0
+    action_range: Positive = 5000.0
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
     give_way_pass_margin: NonNegative = 400.0
