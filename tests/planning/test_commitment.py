@@ -226,11 +226,12 @@ def test_an_overtaking_ship_steadies_on_a_parallel_track_past_the_slower_one() -
         return np.array([[1350.0 + 3.5 * t, 0.0, 3.5, 0.0, 0.0]])
     _t, x, rows, decisions = _follow(_planner(), slow, 1500.0)
     dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
-    assert dist.min() >= 100.0 + 0.5 * s.pass_margin
+    # the passing distance of a ship own ship gives way to
+    assert dist.min() >= 100.0 + s.give_way_pass_margin - 0.5 * s.pass_margin
     alterations = _alterations(decisions)
     assert alterations[0][0] >= math.radians(30.0) - 1e-9
     assert any("parallel track" in d.reason for d in decisions)
     assert alterations[1:] == [(0.0, 1.0)]  # the parallel track, nothing else
-    assert np.abs(x[:, 1]).max() < 2.0 * (100.0 + s.pass_margin)
+    assert np.abs(x[:, 1]).max() < 1.5 * (100.0 + s.give_way_pass_margin)
     i_cpa = int(np.argmin(dist))
     assert not decisions[-1].manoeuvring and x[i_cpa, 0] < x[-1, 0]

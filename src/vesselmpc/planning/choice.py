@@ -138,7 +138,8 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
                    + 2.0 * s.pass_margin for k in engaged)
         # overtaking alone: the route may be taken back while it passes the
         # overtaken ship with the passing distance (the return is predicted)
-        back = overtaking and _keeps_passes(geo, n, engaged, margins, shortfall=0.0)
+        back = overtaking and rules[n] == 0.0 \
+            and _keeps_passes(geo, n, engaged, margins, shortfall=0.0)
         if (commit and not back) or not (commit or (wide and rules[n] == 0.0)):
             total[n] = np.inf
         if near_land and b.factors[current] < 1.0 and np.isfinite(total[current]):
@@ -159,8 +160,14 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     note = ""
     if commit and current == b.nominal_index and best != current:
         waiting = _stand_on_first(engaged, labels, ids)
+        n = b.nominal_index
         if waiting:
-            best, note = b.nominal_index, waiting
+            best, note = n, waiting
+        elif overtaking and risk[n] < s.weights.clearance \
+                and rules[n] == 0.0 and _keeps_passes(geo, n, engaged, margins, shortfall=0.0):
+            # back on the route past the overtaken ship: no new alteration while the
+            # route passes her with the passing distance and breaks no rule
+            best, note = n, " (the route passes the overtaken ship wide enough)"
     if commit:
         best, held, note = _committed(best, total, risk, pred, current, wrong_side,
                                       [ids[k] for k in changed], b, s,
@@ -171,7 +178,7 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         p = b.parallel_index
         route_n = b.nominal_index
         if overtaking and held and np.isfinite(total[route_n]) \
-                and risk[route_n] < s.weights.clearance \
+                and risk[route_n] < s.weights.clearance and rules[route_n] == 0.0 \
                 and _keeps_passes(geo, route_n, engaged, margins, shortfall=0.0):
             best, held, note = route_n, False, (" (the route passes the overtaken ship wide "
                                           "enough: return to the route)")
@@ -211,9 +218,12 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     return best, reason, float(total[best])
 
 
-ABAFT_BEAM = math.radians(95.0)
+ABAFT_BEAM = math.radians(105.0)
 """A head-on ship is abaft own beam once her relative bearing from own course is at
-least this, rad (past: own ship may come back to the route's course)."""
+least this, rad, 15 deg abaft the beam (past: own ship may come back to the route's
+course). With 95 deg, ships passing 1.2-2.2 km off were given up 60-90 s before
+their CPA (the holding measure's limit is 60 s); with 30 deg held the ship is on the
+route's beam at a bearing of 120 deg."""
 
 
 def _head_on_abaft(engaged: list[int], situations: list[Situation], rows: FloatArray,

@@ -85,10 +85,16 @@ def committed(settings: PlannerSettings, labels: list[Label]) -> bool:
 
 def pass_margin(settings: PlannerSettings, situation: Situation) -> float:
     """The margin beyond the domains' contact distance the planner keeps from a target
-    in ``situation``, m: ``give_way_pass_margin`` from a head-on ship or one own
-    ship gives way to in a crossing (the one passing distance: it acts on every such
-    ship predicted to pass closer, and keeps it when it acts), else ``pass_margin``."""
-    if situation in (Situation.HEAD_ON, Situation.CROSSING_GIVE_WAY):
+    in ``situation``, m: ``give_way_pass_margin`` from every ship own ship keeps out
+    of the way of (head-on, crossing give-way, overtaking: the one passing distance;
+    it acts on every such ship predicted to pass closer, and keeps it when it acts),
+    else ``pass_margin``.
+
+    Overtaking too: with ``pass_margin`` (250 m from the Imazu circles) own ship
+    steadied on a parallel track inside the scoring's risk distance (DCPA 500 m), so
+    the ship she was overtaking entered the risk window again after the alteration,
+    which then counted as none (``random_200`` run 160, rule 13 0.49)."""
+    if situation.give_way:
         return settings.give_way_pass_margin
     return settings.pass_margin
 
