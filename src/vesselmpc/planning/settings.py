@@ -94,7 +94,10 @@ class PlannerSettings(Section, path="collision.planner"):
             within this time, s (580: two prediction steps inside the scoring's risk
             entry, TCPA 600 s, so that action begins as soon as a risk of collision
             exists by the scoring's own test, rule 16 "early").
-        action_range: ... and it is within this range, m.
+        action_range: ... and it is within this range, m (5000: the scoring's
+            risk range, SPEC section 7; at 4500 a head-on ship closing at 10 m/s
+            was acted on 50 s after the scoring's risk entry, a delay penalty of
+            0.13 on rules 14 and 16 in ``random_200``).
         group_tcpa: while a target is engaged (or becomes engaged), every other
             target whose pass comes inside the preferred distance within this time
             (at any range: ``action_range`` holds back only a target engaged alone)
