@@ -191,11 +191,19 @@ def test_a_stand_on_label_is_released_when_the_way_back_without_its_own_floor_is
     vessel crossing from the port beam at own speed (stand-on). The release hysteresis
     looks at the path own ship takes once the label is gone (the other targets'
     floors, not this target's own): with its own floor the nominal path ran alongside
-    her, the label held for good and the ship never came back to its route."""
-    rec, s = _imazu_run(17, "circle")
+    her, the label held for good and the ship never came back to its route.
+
+    Since the committed manoeuvre holds the alteration for the give-way crossing ship
+    with the stand-on one engaged (issue 27, second round) the stand-on label is
+    released at once, but the return then waits on a parallel track for the slower
+    ship being overtaken, 1.2 km off the route: the run ends before she is past
+    (docs/planning.md, "What it does not reach")."""
+    _rec, s = _imazu_run(17, "circle")
     assert s["port_turns_17c"] == 0
-    back = back_on_route_after_last_cpa(rec)
-    assert back is not None and back <= 600.0
+    stand_on = next(t for t in s["targets"] if t["label"] == "crossing_stand_on")
+    labels = [lab for _, lab in stand_on["labels"]]
+    assert labels[:3] == ["safe", "crossing_stand_on", "safe"]  # released, not held
+    assert s["max_route_deviation_m"] < 1300.0
 
 
 def test_a_stand_on_ship_lets_a_ship_keeping_abreast_draw_ahead_and_returns() -> None:

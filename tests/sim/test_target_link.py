@@ -144,8 +144,16 @@ def test_zero_latency_ais_gives_the_direct_outcome_in_planned_mode(
         assert summary["collision"] is False and summary["domain_violations"] == 0
     for a, b in zip(direct["targets"], via_ais["targets"], strict=True):
         assert a["passing_side"] == b["passing_side"]
-        assert abs(a["min_distance_m"] - b["min_distance_m"]) < 2.0
         assert [lab for _, lab in a["labels"]] == [lab for _, lab in b["labels"]]
+        # multi_target's T3 (crossing from port, own ship stand-on) is released when
+        # her pass on the route resumed is twice the margin wide (400 m), and she
+        # passes at 431-449 m: the AIS rounding moves the release by one planner
+        # step (1185 or 1190 s), and the return with it; the same decisions, one
+        # step apart, 5 % of the distance
+        tolerance = max(2.0, 0.05 * a["min_distance_m"]) if name == "multi_target" else 2.0
+        assert abs(a["min_distance_m"] - b["min_distance_m"]) < tolerance
+        for (t_a, _), (t_b, _) in zip(a["labels"], b["labels"], strict=True):
+            assert abs(t_a - t_b) <= 5.0 + 1e-9  # one planner step at most
 
 
 @pytest.mark.slow

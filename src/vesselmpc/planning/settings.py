@@ -104,9 +104,10 @@ class PlannerSettings(Section, path="collision.planner"):
             is engaged with it: one decision for the whole conflict, not one per
             target as each crosses ``action_tcpa``, s.
         pass_margin: preferred passing distance = domain contact distance plus this, m.
-        give_way_pass_margin: the same from a head-on ship or one own ship gives way
-            to in a crossing, m: the one passing distance of those encounters (the
-            planner acts on every such ship predicted to pass inside it, and keeps
+        give_way_pass_margin: the same from a ship own ship keeps out of the way of
+            (head-on, crossing give-way, overtaking), m: the one passing distance
+            of those encounters (the planner acts on every such ship predicted to
+            pass inside it, and keeps
             it when it acts: the least readily apparent alteration, started by
             ``latest_action_tcpa``, gives about that much).
         latest_action_tcpa: with ``manoeuvre = "committed"``, the alteration for a
@@ -152,7 +153,9 @@ class PlannerSettings(Section, path="collision.planner"):
             return test), then the route; decided again only when it no longer keeps
             the passing distance, a ship joins the encounter that it does not clear,
             or a ship's course or speed changes beyond ``change_course`` /
-            ``change_speed``, never eased and never a parallel track.
+            ``change_speed``, never eased and never a parallel track (except past
+            an overtaken ship, and on the route's course once a head-on ship is
+            15 deg abaft the beam: docs/planning.md).
             ``"eased"``: the earlier behaviour, held ``hold_time`` and then re-chosen
             every step (easing to a smaller offset, the parallel track).
         change_course: a target whose course over ground differs by more than this

@@ -59,9 +59,9 @@ class PlannerConfig(Strict):
     A scenario-based planner (docs/planning.md): behaviours ``course_offsets_deg`` x
     ``speed_factors`` simulated over ``horizon`` s against all targets; a target is
     acted on once its pass on the route comes inside the domain contact distance plus
-    ``pass_margin`` (m; ``give_way_pass_margin`` for a head-on ship or one own ship
-    gives way to in a crossing: the passing distance kept from it, and the one that
-    makes the planner act) within ``action_tcpa`` s and ``action_range`` m (the
+    ``pass_margin`` (m; ``give_way_pass_margin`` for a ship own ship keeps out of the
+    way of: head-on, crossing give-way, overtaking; the passing distance kept from
+    it, and the one that makes the planner act) within ``action_tcpa`` s and ``action_range`` m (the
     alteration for such a ship may wait while a readily apparent one would pass much
     wider, until ``latest_action_tcpa`` s before the pass; never at the default, 600 s);
     while one is,
