@@ -37,6 +37,10 @@ class Label:
     # the target's course over ground (rad) and speed (m/s) when labelled: a give-way
     # ship that has kept both has not acted (rule 17(a)(ii))
     seen: tuple[float, float] | None = None
+    # a give-way duty (head-on, crossing give-way, overtaking) that is due: the
+    # target's pass has been within action_tcpa with the target within
+    # give_way_due_range, not only grouped with another from further off
+    due: bool = False
     history: list[tuple[float, str]] = field(default_factory=list)
 
 
@@ -67,19 +71,30 @@ def behaviour_changed(row: FloatArray, seen: tuple[float, float] | None,
 
 
 def committed(settings: PlannerSettings, labels: list[Label]) -> bool:
-    """The committed manoeuvre applies: ``manoeuvre = "committed"`` and no stand-on
-    ship engaged (with one, the earlier choice, built with the rule-17(c) floors and
-    releases, decides)."""
-    return settings.manoeuvre == "committed" and not any(
-        lab.situation.stand_on for lab in labels)
+    """The committed manoeuvre applies: ``manoeuvre = "committed"`` and own ship gives
+    way to an engaged ship (head-on, crossing give-way, overtaking), with or without
+    stand-on ships engaged beside it (they keep their rule-17 floors and releases).
+    With only stand-on ships engaged the earlier choice decides: its floors and
+    releases were built for rule 17 (held to a stand-on ship's CPA, a 30 deg
+    alteration made for a head-on ship ran 2.9 km off the route beside a crossing
+    ship converging from the port quarter that never drew ahead, Imazu case 13)."""
+    return settings.manoeuvre == "committed" and (
+        any(lab.situation.give_way for lab in labels)
+        or not any(lab.situation.stand_on for lab in labels))
 
 
 def pass_margin(settings: PlannerSettings, situation: Situation) -> float:
     """The margin beyond the domains' contact distance the planner keeps from a target
-    in ``situation``, m: ``give_way_pass_margin`` from a head-on ship or one own
-    ship gives way to in a crossing (the one passing distance: it acts on every such
-    ship predicted to pass closer, and keeps it when it acts), else ``pass_margin``."""
-    if situation in (Situation.HEAD_ON, Situation.CROSSING_GIVE_WAY):
+    in ``situation``, m: ``give_way_pass_margin`` from every ship own ship keeps out
+    of the way of (head-on, crossing give-way, overtaking: the one passing distance;
+    it acts on every such ship predicted to pass closer, and keeps it when it acts),
+    else ``pass_margin``.
+
+    Overtaking too: with ``pass_margin`` (250 m from the Imazu circles) own ship
+    steadied on a parallel track inside the scoring's risk distance (DCPA 500 m), so
+    the ship she was overtaking entered the risk window again after the alteration,
+    which then counted as none (``random_200`` run 160, rule 13 0.49)."""
+    if situation.give_way:
         return settings.give_way_pass_margin
     return settings.pass_margin
 
@@ -191,6 +206,9 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
                     else situation
                 lab.stand_on_free = False
                 lab.seen = motion(rows[k])
+                lab.due = lab.situation.give_way and at_risk(
+                    s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa,
+                    s.give_way_due_range, margin=m)
                 # rule 17(c) binds "in a crossing situation" only: a ship being
                 # overtaken may turn to port out of the overtaker's way (rule 17(a)(ii))
                 lab.floor = heading if lab.situation is Situation.CROSSING_STAND_ON \
@@ -201,6 +219,11 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
             elif not lab.history:
                 lab.history.append((t, Situation.SAFE.value))
             continue
+        if lab.situation.give_way and not lab.due:
+            lab.due = at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa,
+                              s.give_way_due_range,
+                              margin=pass_margin(s, lab.situation) if commit
+                              else s.pass_margin)
         if lab.situation.stand_on and not lab.stand_on_free:
             soon = t_rel[i_cpa] <= s.stand_on_action_tcpa and (
                 rng <= s.stand_on_action_range
@@ -259,6 +282,7 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
         if (std and not again and not ahead) or clear_anyway or floor_clear:
             lab.situation = Situation.SAFE
             lab.stand_on_free = False
+            lab.due = False
             lab.floor = math.nan
             lab.history.append((t, Situation.SAFE.value))
             changed = True

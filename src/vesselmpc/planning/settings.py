@@ -94,16 +94,20 @@ class PlannerSettings(Section, path="collision.planner"):
             within this time, s (580: two prediction steps inside the scoring's risk
             entry, TCPA 600 s, so that action begins as soon as a risk of collision
             exists by the scoring's own test, rule 16 "early").
-        action_range: ... and it is within this range, m.
+        action_range: ... and it is within this range, m (5000: the scoring's
+            risk range, SPEC section 7; at 4500 a head-on ship closing at 10 m/s
+            was acted on 50 s after the scoring's risk entry, a delay penalty of
+            0.13 on rules 14 and 16 in ``random_200``).
         group_tcpa: while a target is engaged (or becomes engaged), every other
             target whose pass comes inside the preferred distance within this time
             (at any range: ``action_range`` holds back only a target engaged alone)
             is engaged with it: one decision for the whole conflict, not one per
             target as each crosses ``action_tcpa``, s.
         pass_margin: preferred passing distance = domain contact distance plus this, m.
-        give_way_pass_margin: the same from a head-on ship or one own ship gives way
-            to in a crossing, m: the one passing distance of those encounters (the
-            planner acts on every such ship predicted to pass inside it, and keeps
+        give_way_pass_margin: the same from a ship own ship keeps out of the way of
+            (head-on, crossing give-way, overtaking), m: the one passing distance
+            of those encounters (the planner acts on every such ship predicted to
+            pass inside it, and keeps
             it when it acts: the least readily apparent alteration, started by
             ``latest_action_tcpa``, gives about that much).
         latest_action_tcpa: with ``manoeuvre = "committed"``, the alteration for a
@@ -115,6 +119,15 @@ class PlannerSettings(Section, path="collision.planner"):
             engagement (rule 16, early; waiting until 320 s cost the rule-14 to -16
             scores 0.03-0.16 on ``random_200`` runs 0-15 for 50 m of median Imazu
             route deviation, docs/planning.md).
+        give_way_due_range: while a stand-on ship is engaged (and not yet free to
+            act), own ship keeps her course and speed (rule 17(a)(i)) until one of the
+            ships she gives way to (head-on, crossing give-way, overtaking; engaged
+            with the stand-on ship from further off, ``group_tcpa``) has its pass
+            within ``action_tcpa`` and is within this range, m: from then on the duty
+            to keep out of the way comes first. 5000 m is the risk-of-collision range
+            of the scoring (SPEC section 7): a give-way alteration made before it,
+            with only a stand-on ship in the action window, is a stand-on ship
+            leaving course and speed (random_200 runs 0, 6, 16, 34: rule-17 score 0).
         min_give_way_offset: smallest first course offset while a crossing give-way or
             an overtaken target is engaged (readily apparent, rules 8(b), 16), rad.
         min_head_on_offset: the same for a head-on target (rule 14), rad.
@@ -140,7 +153,9 @@ class PlannerSettings(Section, path="collision.planner"):
             return test), then the route; decided again only when it no longer keeps
             the passing distance, a ship joins the encounter that it does not clear,
             or a ship's course or speed changes beyond ``change_course`` /
-            ``change_speed``, never eased and never a parallel track.
+            ``change_speed``, never eased and never a parallel track (except past
+            an overtaken ship, and on the route's course once a head-on ship is
+            15 deg abaft the beam: docs/planning.md).
             ``"eased"``: the earlier behaviour, held ``hold_time`` and then re-chosen
             every step (easing to a smaller offset, the parallel track).
         change_course: a target whose course over ground differs by more than this
@@ -165,11 +180,12 @@ class PlannerSettings(Section, path="collision.planner"):
     course_offsets: tuple[float, ...] = field(default_factory=_default_offsets)
     speed_factors: tuple[float, ...] = (1.0, 0.5, 0.0)
     action_tcpa: Positive = 580.0
-    action_range: Positive = 4500.0
+    action_range: Positive = 5000.0
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
     give_way_pass_margin: NonNegative = 400.0
     latest_action_tcpa: NonNegative = 600.0
+    give_way_due_range: Positive = 5000.0
     min_give_way_offset: NonNegative = math.radians(30.0)
     min_head_on_offset: NonNegative = math.radians(20.0)
     stand_on_action_tcpa: NonNegative = 240.0

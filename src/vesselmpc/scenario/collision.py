@@ -59,15 +59,17 @@ class PlannerConfig(Strict):
     A scenario-based planner (docs/planning.md): behaviours ``course_offsets_deg`` x
     ``speed_factors`` simulated over ``horizon`` s against all targets; a target is
     acted on once its pass on the route comes inside the domain contact distance plus
-    ``pass_margin`` (m; ``give_way_pass_margin`` for a head-on ship or one own ship
-    gives way to in a crossing: the passing distance kept from it, and the one that
-    makes the planner act) within ``action_tcpa`` s and ``action_range`` m (the
+    ``pass_margin`` (m; ``give_way_pass_margin`` for a ship own ship keeps out of the
+    way of: head-on, crossing give-way, overtaking; the passing distance kept from
+    it, and the one that makes the planner act) within ``action_tcpa`` s and ``action_range`` m (the
     alteration for such a ship may wait while a readily apparent one would pass much
     wider, until ``latest_action_tcpa`` s before the pass; never at the default, 600 s);
     while one is,
     every target whose pass does so within ``group_tcpa`` s (at any range) is engaged
-    with it. Course alterations are at least ``min_give_way_offset_deg`` (crossing
-    give-way, overtaking) and
+    with it (while a stand-on ship is engaged and not yet free to act, own ship keeps
+    her course and speed until one of the ships she gives way to has its pass within
+    ``action_tcpa`` s and is within ``give_way_due_range`` m). Course alterations are
+    at least ``min_give_way_offset_deg`` (crossing give-way, overtaking) and
     ``min_head_on_offset_deg`` (head-on); a stand-on ship acts only when the pass is
     ``stand_on_action_tcpa`` s away and the target within ``stand_on_action_range`` m
     (or the pass half that time away) (rule 17(a)(ii)/(b)). ``turn_rate_deg_s``,
@@ -99,11 +101,12 @@ class PlannerConfig(Strict):
     speed_factors: Annotated[list[Annotated[float, Field(ge=0.0, le=1.0)]],
                              Field(min_length=1, max_length=5)] = [1.0, 0.5, 0.0]
     action_tcpa: Positive = 580.0
-    action_range: Positive = 4500.0
+    action_range: Positive = 5000.0
     group_tcpa: Positive = 720.0
     pass_margin: NonNegative = 150.0
     give_way_pass_margin: NonNegative = 400.0
     latest_action_tcpa: NonNegative = 600.0
+    give_way_due_range: Positive = 5000.0
     min_give_way_offset_deg: AlterationDeg = 30.0
     min_head_on_offset_deg: AlterationDeg = 20.0
     stand_on_action_tcpa: NonNegative = 240.0
