@@ -239,3 +239,19 @@ def test_the_floor_lifts_for_a_ship_drawing_away_astern() -> None:
     assert abs(math.atan2(math.sin(bearing), math.cos(bearing))) > math.radians(112.5)
     assert rng[back] < 450.0 and rng[back] > rng[i_cpa]
     assert ft[back] - ft[i_cpa] < 200.0
+
+
+def test_a_stand_on_label_does_not_flicker_in_dense_traffic() -> None:
+    """seamanship_dense run 0 (nine ships): T9, crossing from port (stand-on), was
+    engaged on the nominal path with the other ships' rule-17(c) floors and released
+    on the route resumed without them, on and off every step for 400 s. A label
+    passing wide is released only once held ``WIDE_RELEASE_AFTER_S``: each ship gets
+    at most two labels, and one alteration serves the encounter."""
+    run = load_campaign_spec("seamanship_dense").generate(0, 1)[0]
+    rec = run_scenario(run.scenario)
+    s = run_summary(rec)
+    assert s["domain_violations"] == 0 and s["collision"] is False
+    for target in s["targets"]:
+        engaged = [lab for _, lab in target["labels"] if lab != "safe"]
+        assert len(engaged) <= 2, (target["id"], target["labels"])
+    assert s["alterations"] <= 2

@@ -22,6 +22,9 @@ from vesselmpc.planning.settings import PlannerSettings
 _ON_COURSE = math.radians(5.0)
 # m/s: below this a target's course over ground is not a course
 _MOVING = 0.5
+WIDE_RELEASE_AFTER_S = 60.0
+"""A stand-on label is released for passing wide (both on the present course and on
+the route resumed) only once it has been held this long, s."""
 
 
 @dataclass
@@ -264,10 +267,22 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
         # course or resumes the route now (predicted without the floor) brings no
         # risk of collision: rule 17 (and its 17(c) floor) no longer applies
         wide = contact + 2.0 * s.pass_margin
+        # ... once the label has been held WIDE_RELEASE_AFTER_S: engaged on the
+        # nominal path with the other ships' floors and released on the route
+        # resumed without them, a label flickered on and off every step
+        # (seamanship_dense run 0, T9, for 400 s)
+        held_for = t - lab.history[-1][0] if lab.history else math.inf
         clear_anyway = (lab.situation.stand_on and not lab.stand_on_free
+                        and held_for >= WIDE_RELEASE_AFTER_S
                         and rng >= s.release_range
                         and float(resumed.min_distance[0, k]) >= wide
                         and _wide_pass(rel, rows[k, 2:4], own_v, s.horizon, wide))
+        if clear_anyway:
+            # ... and on the path own ship takes once the label is gone (the route
+            # with the other ships' floors), the test that engages it
+            others = without_floor(k)
+            if others is not None:
+                clear_anyway = float(others.min_distance[0, k]) >= wide
         # a stand-on target whose rule-17(c) floor has lifted (past and clear: far,
         # the range opening on own course and with the route resumed) and which
         # resuming the route would not bring inside the preferred distance: its
