@@ -12,7 +12,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from vesselmpc.colav.colregs import Situation
-from vesselmpc.conventions import FloatArray, IntArray, wrap_angle
+from vesselmpc.conventions import FloatArray, IntArray
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
 from vesselmpc.planning.geometry_memo import take_rows
@@ -47,10 +47,8 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     s = settings
     b = behaviours
     situations = [lab.situation for lab in labels]
-    port_side = []
-    for k in range(len(ids)):
-        rel = rows[k, 0:2] - np.array([start.north, start.east])
-        port_side.append(wrap_angle(math.atan2(rel[1], rel[0]) - start.course) < 0.0)
+    bearing = start.bearings(rows)
+    port_side = [bool(x) for x in bearing < 0.0]
     trusted = np.array([lab.situation.stand_on and not lab.stand_on_free
                         for lab in labels], dtype=bool)
     # the risk of each distinct path once (the nominal behaviour's on its own:
@@ -77,7 +75,7 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     # held past a ship 1.5 m/s slower led 1.7 km off the route, Imazu case 3)
     overtaking = bool(engaged) and all(situations[k] is Situation.OVERTAKING
                                        for k in engaged)
-    abaft = _head_on_abaft(engaged, situations, rows, start) if commit else []
+    abaft = _head_on_abaft(engaged, situations, bearing) if commit else []
     # once taken for head-on ships abaft the beam, the parallel track is theirs until
     # they are past and clear (seen from the route's course they are forward of the
     # beam again)
@@ -127,6 +125,10 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         port = b.offsets < 0.0
         if np.any(~port & np.isfinite(total) & (risk < s.weights.collision)):
             total = np.where(port, np.inf, total)
+    # overtaking alone: the route may be taken back while it passes the overtaken
+    # ship with the passing distance and breaks no rule (the return is predicted)
+    route_wide = overtaking and rules[b.nominal_index] == 0.0 and _keeps_passes(
+        geo, b.nominal_index, engaged, margins, shortfall=0.0)
     if current != b.nominal_index and pred.clear_step[current] > 0 \
             and risk[current] < s.weights.clearance:
         # hold the manoeuvre until the engaged targets are past and clear (the
@@ -136,11 +138,7 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         n = b.nominal_index
         wide = all(geo.min_distance[n, k] >= float(geo.contact[n, k, geo.cpa_index[n, k]])
                    + 2.0 * s.pass_margin for k in engaged)
-        # overtaking alone: the route may be taken back while it passes the
-        # overtaken ship with the passing distance (the return is predicted)
-        back = overtaking and rules[n] == 0.0 \
-            and _keeps_passes(geo, n, engaged, margins, shortfall=0.0)
-        if (commit and not back) or not (commit or (wide and rules[n] == 0.0)):
+        if (commit and not route_wide) or not (commit or (wide and rules[n] == 0.0)):
             total[n] = np.inf
         if near_land and b.factors[current] < 1.0 and np.isfinite(total[current]):
             # near land a speed reduction (the action when the chart blocks the
@@ -160,14 +158,11 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     note = ""
     if commit and current == b.nominal_index and best != current:
         waiting = _stand_on_first(engaged, labels, ids)
-        n = b.nominal_index
         if waiting:
-            best, note = n, waiting
-        elif overtaking and risk[n] < s.weights.clearance \
-                and rules[n] == 0.0 and _keeps_passes(geo, n, engaged, margins, shortfall=0.0):
-            # back on the route past the overtaken ship: no new alteration while the
-            # route passes her with the passing distance and breaks no rule
-            best, note = n, " (the route passes the overtaken ship wide enough)"
+            best, note = b.nominal_index, waiting
+        elif route_wide and risk[b.nominal_index] < s.weights.clearance:
+            # back on the route past the overtaken ship: no new alteration
+            best, note = b.nominal_index, " (the route passes the overtaken ship wide enough)"
     if commit:
         best, held, note = _committed(best, total, risk, pred, current, wrong_side,
                                       [ids[k] for k in changed], b, s,
@@ -175,20 +170,20 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
                                           k for k in engaged if not trusted[k]], margins))
         if current == b.nominal_index and best != current and not near_land:
             best, note = _stand_by(best, geo, pred, engaged, situations, margins, b, s)
-        p = b.parallel_index
-        route_n = b.nominal_index
-        if overtaking and held and np.isfinite(total[route_n]) \
-                and risk[route_n] < s.weights.clearance and rules[route_n] == 0.0 \
-                and _keeps_passes(geo, route_n, engaged, margins, shortfall=0.0):
+        p, route_n = b.parallel_index, b.nominal_index
+
+        def takes(i: int, shortfall: float) -> bool:
+            """Behaviour ``i`` is admissible, clear of risk and keeps the passes."""
+            return bool(np.isfinite(total[i]) and risk[i] < s.weights.clearance
+                        and _keeps_passes(geo, i, engaged, margins, shortfall=shortfall))
+        if held and route_wide and np.isfinite(total[route_n]) \
+                and risk[route_n] < s.weights.clearance:
             best, held, note = route_n, False, (" (the route passes the overtaken ship wide "
-                                          "enough: return to the route)")
+                                                "enough: return to the route)")
         elif overtaking and held and current != p and b.offsets[current] != 0.0 \
-                and np.isfinite(total[p]) and risk[p] < s.weights.clearance \
-                and _keeps_passes(geo, p, engaged, margins, shortfall=0.0):
+                and takes(p, 0.0):
             best, held, note = p, False, " (steady on a parallel track past the overtaken ship)"
-        if abaft and held and b.offsets[current] > 0.0 \
-                and np.isfinite(total[p]) and risk[p] < s.weights.clearance \
-                and _keeps_passes(geo, p, engaged, margins):
+        if abaft and held and b.offsets[current] > 0.0 and takes(p, HOLD_SHORTFALL):
             # a head-on ship abaft the beam is past: back to the route's course
             # (not towards the route) until she is clear, so that at her CPA the
             # ships pass port to port on their courses (rule 14)
@@ -226,16 +221,15 @@ their CPA (the holding measure's limit is 60 s); with 30 deg held the ship is on
 route's beam at a bearing of 120 deg."""
 
 
-def _head_on_abaft(engaged: list[int], situations: list[Situation], rows: FloatArray,
-                   start: OwnStart) -> list[int]:
+def _head_on_abaft(engaged: list[int], situations: list[Situation],
+                   bearing: FloatArray) -> list[int]:
     """The engaged head-on ships, when each is abaft own beam on own present course
-    (:data:`ABAFT_BEAM`) and every engaged ship is head-on; else []."""
+    (``bearing``: every target's relative bearing, rad; :data:`ABAFT_BEAM`) and every
+    engaged ship is head-on; else []."""
     if not engaged or any(situations[k] is not Situation.HEAD_ON for k in engaged):
         return []
-    for k in engaged:
-        rel = rows[k, 0:2] - np.array([start.north, start.east])
-        if abs(wrap_angle(math.atan2(rel[1], rel[0]) - start.course)) < ABAFT_BEAM:
-            return []
+    if any(abs(float(bearing[k])) < ABAFT_BEAM for k in engaged):
+        return []
     return list(engaged)
 
 

@@ -222,11 +222,10 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
             elif not lab.history:
                 lab.history.append((t, Situation.SAFE.value))
             continue
+        kept = pass_margin(s, lab.situation) if commit else s.pass_margin
         if lab.situation.give_way and not lab.due:
             lab.due = at_risk(s, k, rows, here, own_v, nominal, t_rel, s.action_tcpa,
-                              s.give_way_due_range,
-                              margin=pass_margin(s, lab.situation) if commit
-                              else s.pass_margin)
+                              s.give_way_due_range, margin=kept)
         if lab.situation.stand_on and not lab.stand_on_free:
             soon = t_rel[i_cpa] <= s.stand_on_action_tcpa and (
                 rng <= s.stand_on_action_range
@@ -240,7 +239,6 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
             lab.stand_on_free = (float(nominal.min_distance[0, k]) < contact + s.pass_margin
                                  and soon and (close_quarters or not acted))
         behind = abs(bearing) >= 0.5 * math.pi or rng >= 3.0 * s.release_range
-        kept = pass_margin(s, lab.situation) if commit else s.pass_margin
         # hysteresis: not while resuming the route (predicted without the
         # 17(c) floors) would bring it inside the preferred distance again
         # (the label would flicker, and every new stand-on label would move

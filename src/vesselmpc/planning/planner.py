@@ -24,7 +24,7 @@ import numpy as np
 
 from vesselmpc.charts.field import ObstacleField
 from vesselmpc.colav.colregs import ColregsConfig, Situation
-from vesselmpc.conventions import BoolArray, FloatArray, IntArray, wrap_angle
+from vesselmpc.conventions import BoolArray, FloatArray, IntArray
 from vesselmpc.errors import ConfigError
 from vesselmpc.planning import cost as costs
 from vesselmpc.planning.behaviours import Behaviours
@@ -196,9 +196,7 @@ class ScenarioPlanner:
                               f"{rows.shape[0]}")
         s = self.settings
         start = self._start(own_state)
-        rel = rows[:, 0:2] - np.array([start.north, start.east])[None, :]
-        self._forward = np.abs(wrap_angle(np.arctan2(rel[:, 1], rel[:, 0])
-                                          - start.course)) < 0.5 * math.pi
+        self._forward = np.abs(start.bearings(rows)) < 0.5 * math.pi
         t_rel = np.arange(s.steps + 1) * s.time_step
         self._motion.observe(t, rows)  # constant velocity, or a turn in progress
         # every target's prediction, and the further hypotheses of a turning one (the

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from vesselmpc.conventions import FloatArray, IntArray
+from vesselmpc.conventions import FloatArray, IntArray, wrap_angle
 
 
 @dataclass(frozen=True)
@@ -20,6 +20,13 @@ class OwnStart:
     east: float
     course: float
     speed: float
+
+    def bearings(self, rows: FloatArray) -> FloatArray:
+        """``(K,)`` the relative bearing of each target row ``[north, east, ...]``
+        from own course, rad in ``(-pi, pi]`` (+ starboard)."""
+        rel_n = rows[:, 0] - self.north
+        rel_e = rows[:, 1] - self.east
+        return np.asarray(wrap_angle(np.arctan2(rel_e, rel_n) - self.course), dtype=float)
 
 
 @dataclass(frozen=True)
