@@ -226,10 +226,15 @@ def detour(pred: Prediction, settings: PlannerSettings, route: Route,
     left = np.abs(route.cross_track(pred.position[:, -1, :]))
     out = w.detour * fraction + w.off_route * left / 1000.0
     if route_deviation and w.route_deviation > 0.0:
-        n_b, n_t = pred.position.shape[:2]
-        off = np.abs(route.cross_track(pred.position.reshape(-1, 2))).reshape(n_b, n_t)
-        out = out + w.route_deviation * off.max(axis=1) / 1000.0
+        out = out + w.route_deviation * largest_off_route(pred, route) / 1000.0
     return np.asarray(out, dtype=float)
+
+
+def largest_off_route(pred: Prediction, route: Route) -> FloatArray:
+    """Each behaviour's largest distance off the route over the horizon, m, ``(B,)``."""
+    n_b, n_t = pred.position.shape[:2]
+    off = np.abs(route.cross_track(pred.position.reshape(-1, 2))).reshape(n_b, n_t)
+    return np.asarray(off.max(axis=1), dtype=float)
 
 
 def transition(offsets: FloatArray, factors: FloatArray, current: int | None,
