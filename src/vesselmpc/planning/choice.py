@@ -297,37 +297,32 @@ def _slower(best: int, geo: costs.Geometry, pred: Prediction, route: Route,
             engaged: list[int], situations: list[Situation], margins: FloatArray,
             total: FloatArray, risk: FloatArray, rules: FloatArray, b: Behaviours,
             s: PlannerSettings) -> tuple[int, str]:
-    """The first alteration for head-on and crossing give-way ships, at reduced speed
-    when that is enough (no bigger than needed, rule 8(e)).
+    """The first alteration for ships own ship gives way to, at reduced speed when
+    that is enough (no bigger than needed, rule 8(e)).
 
-    A readily apparent starboard alteration at full speed that passes every ship own
-    ship gives way to more than :data:`STAND_BY_EXCESS` times the passing distance is
-    made with the same course offset at the fastest reduced speed (at least
-    :data:`SLOWEST_KEPT`) that still keeps every engaged ship's passing distance,
-    breaks no rule the full-speed one does not, and leads at most
-    :data:`SLOWER_SHARE` as far off the route over the horizon: held until past and
-    clear, 30 deg at full speed for a head-on ship engaged at 5 km leads 1.45 km off
-    the route, at half speed 1.0 km, with the pass still about twice the distance kept.
+    The readily apparent starboard alteration chosen at full speed is made instead as
+    the starboard alteration at the fastest reduced speed (at least
+    :data:`SLOWEST_KEPT`) that is admissible (readily apparent too), keeps every
+    engaged ship's passing distance, breaks no rule the full-speed one does not and
+    leads at most :data:`SLOWER_SHARE` as far off the route over the horizon (of
+    several, the one leading least far): held until past and clear, 30 deg at full
+    speed for a head-on ship engaged at 5 km leads 1.45 km off the route, with half
+    speed 1.0 km, the pass still about twice the distance kept.
     """
     give_way = [k for k in engaged if situations[k].give_way]
-    if (not give_way or b.factors[best] < 1.0 or b.offsets[best] <= 0.0
-            or any(situations[k] not in (Situation.HEAD_ON, Situation.CROSSING_GIVE_WAY)
-                   for k in give_way)):
-        return best, ""
-    contact = np.take_along_axis(geo.contact, geo.cpa_index[..., None], axis=2)[..., 0]
-    wanted = contact[best, give_way] + margins[give_way]
-    if not bool(np.all(geo.min_distance[best, give_way] > STAND_BY_EXCESS * wanted)):
+    if not give_way or b.factors[best] < 1.0 or b.offsets[best] <= 0.0:
         return best, ""
     off = costs.largest_off_route(pred, route)
     slower = [j for j in range(b.offsets.size)
-              if b.offsets[j] == b.offsets[best] and SLOWEST_KEPT <= b.factors[j] < 1.0
+              if b.offsets[j] > 0.0 and SLOWEST_KEPT <= b.factors[j] < 1.0
               and np.isfinite(total[j]) and risk[j] < s.weights.clearance
               and rules[j] <= rules[best] + 1e-9 and off[j] <= SLOWER_SHARE * off[best]
               and _keeps_passes(geo, j, engaged, margins, shortfall=0.0)]
     if not slower:
         return best, ""
-    j = max(slower, key=lambda i: (b.factors[i], -total[i]))
-    return j, (f" (no bigger than needed: at speed x{b.factors[j]:.2f} it leads "
+    fastest = max(b.factors[j] for j in slower)
+    j = min((i for i in slower if b.factors[i] == fastest), key=lambda i: (off[i], total[i]))
+    return j, (f" (no bigger than needed: with speed x{b.factors[j]:.2f} it leads "
                f"{off[j]:.0f} m off the route, at full speed {off[best]:.0f} m)")
 
 
