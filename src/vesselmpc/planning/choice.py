@@ -160,8 +160,13 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         waiting = _stand_on_first(engaged, labels, ids)
         if waiting:
             best, note = b.nominal_index, waiting
-        elif route_wide and risk[b.nominal_index] < s.weights.clearance:
-            # back on the route past the overtaken ship: no new alteration
+        elif (route_wide or (_passing_abeam(geo, b.nominal_index, engaged, margins, bearing)
+              and overtaking and rules[b.nominal_index] == 0.0)) \
+                and risk[b.nominal_index] < s.weights.clearance:
+            # back on the route past the overtaken ship: no new alteration (once she
+            # is abeam, not while the route's pass stays within the hold's shortfall:
+            # re-altering and returning as the pass crossed the passing distance
+            # flapped every 5-15 s, seamanship_dense run 3)
             best, note = b.nominal_index, " (the route passes the overtaken ship wide enough)"
     if commit:
         best, held, note = _committed(best, total, risk, pred, current, wrong_side,
@@ -236,6 +241,21 @@ def _head_on_abaft(engaged: list[int], situations: list[Situation],
     return list(engaged)
 
 
+OVERTAKEN_ABEAM = math.radians(67.5)
+"""An overtaken ship at least this far from own bow (rad; within 22.5 deg of the
+beam or abaft it) is being passed (:func:`_passing_abeam`)."""
+
+
+def _passing_abeam(geo: costs.Geometry, route: int, engaged: list[int],
+                   margins: FloatArray, bearing: FloatArray) -> bool:
+    """Own ship is passing the engaged ships (each at least :data:`OVERTAKEN_ABEAM`
+    from own bow) and the route ``route`` keeps their passing distance within
+    :data:`HOLD_SHORTFALL`, the hold's own tolerance."""
+    return bool(engaged) and all(abs(float(bearing[k])) >= OVERTAKEN_ABEAM
+                                 for k in engaged) \
+        and _keeps_passes(geo, route, engaged, margins)
+
+
 def _stand_on_first(engaged: list[int], labels: list[Label], ids: Sequence[str]) -> str:
     """A note when own ship, stand-on to an engaged ship that is not yet free to act
     (rule 17(a)(i)), keeps her course and speed because none of the ships she gives
@@ -298,7 +318,8 @@ def _slower(best: int, geo: costs.Geometry, pred: Prediction, route: Route,
             total: FloatArray, risk: FloatArray, rules: FloatArray, b: Behaviours,
             s: PlannerSettings) -> tuple[int, str]:
     """The first alteration for ships own ship gives way to, at reduced speed when
-    that is enough (no bigger than needed, rule 8(e)).
+    that is enough (no bigger than needed, rule 8(e)); not for an overtaken ship
+    alone.
 
     The readily apparent starboard alteration chosen at full speed is made instead as
     the starboard alteration at the fastest reduced speed (at least
@@ -310,7 +331,10 @@ def _slower(best: int, geo: costs.Geometry, pred: Prediction, route: Route,
     speed 1.0 km, the pass still about twice the distance kept.
     """
     give_way = [k for k in engaged if situations[k].give_way]
-    if not give_way or b.factors[best] < 1.0 or b.offsets[best] <= 0.0:
+    if (b.factors[best] < 1.0 or b.offsets[best] <= 0.0
+            or all(situations[k] is Situation.OVERTAKING for k in give_way)):
+        # overtaking alone (or no ship to give way to): a slower ship only takes
+        # longer to be past and clear of the one she overtakes (rule 13(d))
         return best, ""
     off = costs.largest_off_route(pred, route)
     slower = [j for j in range(b.offsets.size)
