@@ -4,6 +4,10 @@ localhost UDP and TCP; the record and the summary are those of ``run``."""
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -38,3 +42,36 @@ def test_sil_crossing(transport: str, tmp_path: Path, capsys: pytest.CaptureFixt
         assert (out / name).exists(), name
     sent = (out / "sil_nmea.log").read_text()
     assert "> $GPGGA" in sent and "> !AIVDM" in sent and "< $PVMC,CMD" in sent
+
+
+def test_sil_interrupted_keeps_the_run_so_far(tmp_path: Path) -> None:
+    """SIGINT to `sil` mid-run: the steps simulated so far are summarised and written
+    (``"interrupted": true``, exit 130), stdout is one JSON document and no child is
+    left running."""
+    out = tmp_path / "sil"
+    proc = subprocess.Popen([sys.executable, "-m", "vesselmpc", "sil", "crossing_ellipse",
+                             "--time-factor", "5", "--json", "--no-plots", "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 600.0
+    steps: list[Path] = []
+    while time.monotonic() < deadline and proc.poll() is None:
+        steps = list(tmp_path.glob(".sil.partial-*/live/steps.jsonl"))
+        if steps and len(steps[0].read_text().splitlines()) >= 12:
+            break
+        time.sleep(0.2)
+    assert steps and proc.poll() is None, "the run never got going"
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=300)
+    assert proc.returncode == 130, stderr.decode()
+    summary = json.loads(stdout)
+    assert summary["interrupted"] is True
+    # stopped well before the scenario's end (1800 s: 360 steps of 5 s)
+    assert 12 <= summary["steps"] < 300
+    assert summary["collision"] is False
+    on_disk = json.loads((out / "summary.json").read_text())
+    assert on_disk["interrupted"] is True and on_disk["steps"] == summary["steps"]
+    record = SimulationRecord.load(out)
+    assert len(record.t) == summary["steps"]
+    assert not list(tmp_path.glob(".sil.*")), "staging left behind"
+    children = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True)
+    assert children.stdout.strip() == "", "a child process was left running"

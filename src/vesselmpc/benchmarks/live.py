@@ -50,9 +50,9 @@ def run_live_benchmark(counts: tuple[int, ...] = TARGET_COUNTS, domain: str = "c
             path = Path(scratch) / f"live_{n}.toml"
             path.write_text(toml_dumps(scale_scenario(domain, n)))
             name = f"{n}_targets" + ("" if planner == "process" else "_planner_inline")
-            _, live = run_sil(path, [f"scenario.duration={duration}",
-                                     f'live.planner="{planner}"'], time_factor,
-                              Path(scratch) / f"run_{name}")
+            live = run_sil(path, [f"scenario.duration={duration}",
+                                  f'live.planner="{planner}"'], time_factor,
+                           Path(scratch) / f"run_{name}").live
             latency, step = live["latency_ms"], live["step_ms"]
             out["runs"][name] = {
                 "latency_ms": latency, "step_ms": step,

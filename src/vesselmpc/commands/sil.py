@@ -6,6 +6,7 @@ import argparse
 import signal
 import sys
 import tempfile
+import threading
 from pathlib import Path
 from types import FrameType
 from typing import Any
@@ -24,24 +25,37 @@ LIVE_KEYS = ("deadline_misses", "skipped_steps", "late_fallbacks", "fail_safe_st
 """The child's counts added to the summary."""
 
 
-def _interrupt(signum: int, frame: FrameType | None) -> None:
-    raise KeyboardInterrupt
+INTERRUPT_EXIT = 130
+"""Exit status of a run stopped by Ctrl-C or SIGTERM (its partial results written)."""
 
 
 def _run(args: argparse.Namespace) -> int:
-    """SIGINT and SIGTERM unwind (the child is stopped, the staging directory removed)."""
-    previous = {sig: signal.signal(sig, _interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
+    """The first SIGINT or SIGTERM ends the run at the next plant step: the child is
+    stopped, and the record of the time simulated so far is summarised and written as
+    at the end (``"interrupted": true``, exit 130). A second one, or one before the
+    first plant step, unwinds at once (the child stopped, the staging directory
+    removed, nothing written)."""
+    stop = threading.Event()
+
+    def _signal(signum: int, frame: FrameType | None) -> None:
+        if stop.is_set():
+            raise KeyboardInterrupt
+        stop.set()
+        print("interrupted: stopping at the next step and keeping the run so far",
+              file=sys.stderr, flush=True)
+
+    previous = {sig: signal.signal(sig, _signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        return _sil(args)
+        return _sil(args, stop)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
-        return 130
+        return INTERRUPT_EXIT
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
 
 
-def _sil(args: argparse.Namespace) -> int:
+def _sil(args: argparse.Namespace, stop: threading.Event) -> int:
     from vesselmpc.evaluation.summary import run_summary
     from vesselmpc.live.sil import run_sil
 
@@ -56,14 +70,16 @@ def _sil(args: argparse.Namespace) -> int:
         else:
             scratch = tempfile.TemporaryDirectory(prefix="vesselmpc-sil-")
             run_dir = Path(scratch.name)
-        record, live = run_sil(path, args.set or [], args.time_factor, run_dir,
-                               backend=args.backend, transport=args.transport)
+        run = run_sil(path, args.set or [], args.time_factor, run_dir,
+                      backend=args.backend, transport=args.transport, stop=stop)
+        record, live = run.record, run.live
         summary: dict[str, Any] = finite(run_summary(record))
         summary.update({key: live[key] for key in LIVE_KEYS})
         summary["latency_ms"] = live["latency_ms"]
         summary["step_ms"] = live["step_ms"]
         summary["time_factor"] = args.time_factor
         summary["transport"] = args.transport
+        summary["interrupted"] = run.interrupted
         record.summary = summary
         if staged is not None:
             write_results(record, summary, solver, staged, plots=not args.no_plots)
@@ -78,12 +94,14 @@ def _sil(args: argparse.Namespace) -> int:
     finally:
         if scratch is not None:
             scratch.cleanup()
-    return report_summary(summary, args, _format)
+    code = report_summary(summary, args, _format)
+    return INTERRUPT_EXIT if run.interrupted else code
 
 
 def _format(summary: dict[str, Any]) -> str:
     lat = summary["latency_ms"]
-    return (f"scenario {summary['scenario']}: {summary['steps']} steps at time factor "
+    stopped = " (interrupted)" if summary.get("interrupted") else ""
+    return (f"scenario {summary['scenario']}: {summary['steps']} steps{stopped} at time factor "
             f"{summary['time_factor']:g} over {summary['transport']}\n"
             f"  min_distance_m {summary.get('min_distance_m')}, collision "
             f"{summary.get('collision')}, domain_violations {summary.get('domain_violations')}\n"

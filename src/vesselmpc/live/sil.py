@@ -16,7 +16,9 @@ back, made into the AIS message of the own MMSI and delivered to the targets' pl
 it sends the first sentences and waits for the first command. At the end the child
 gets SIGINT; its ``steps.jsonl`` and the simulator's fine grid make the run's
 record (:func:`vesselmpc.sim.runner.assemble_record`), summarised by
-:func:`vesselmpc.evaluation.summary.run_summary` as ``vesselmpc run`` is.
+:func:`vesselmpc.evaluation.summary.run_summary` as ``vesselmpc run`` is. Stopped
+early (``stop``: Ctrl-C or SIGTERM in ``vesselmpc sil``), the same happens with the
+time simulated so far.
 """
 
 from __future__ import annotations
@@ -27,8 +29,10 @@ import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -125,9 +129,11 @@ class _Link:
                 sock.close()
 
 
-def _wait_ready(child: subprocess.Popen[bytes], stderr: Path) -> None:
+def _wait_ready(child: subprocess.Popen[bytes], stderr: Path, stop: threading.Event) -> None:
     end = time.monotonic() + READY_TIMEOUT
     while time.monotonic() < end:
+        if stop.is_set():
+            raise KeyboardInterrupt  # asked to stop before anything was simulated
         text = stderr.read_text(errors="replace") if stderr.exists() else ""
         if "listening on" in text:
             return
@@ -151,11 +157,33 @@ def _stop(child: subprocess.Popen[bytes]) -> int:
         return -9
 
 
+@dataclass(frozen=True)
+class SilRun:
+    """The result of :func:`run_sil`.
+
+    Attributes:
+        record: the run's record (up to the stop when interrupted).
+        live: the child's summary (its ``summary.json``).
+        interrupted: the run was stopped (``stop`` set) before the scenario's end;
+            the record then covers the sim time simulated until then.
+    """
+
+    record: SimulationRecord
+    live: dict[str, Any]
+    interrupted: bool
+
+
 def run_sil(source: str | Path, overrides: Sequence[str], time_factor: float, run_dir: Path,
-            backend: str | None = None, transport: str = "udp") -> tuple[SimulationRecord,
-                                                                          dict[str, Any]]:
-    """Simulate ``source`` with ``vesselmpc live`` in the loop; the record and the
-    child's summary (its ``summary.json``)."""
+            backend: str | None = None, transport: str = "udp",
+            stop: threading.Event | None = None) -> SilRun:
+    """Simulate ``source`` with ``vesselmpc live`` in the loop.
+
+    ``stop`` (set from a signal handler, say) ends the paced loop at its next plant
+    step: the child is stopped as at the end and the record covers the time simulated
+    so far. Set before the first plant step, it raises :class:`KeyboardInterrupt`
+    (nothing to record).
+    """
+    stop = stop if stop is not None else threading.Event()
     scenario = load_scenario(source, overrides)
     if time_factor <= 0.0 or not np.isfinite(time_factor):
         raise ConfigError("--time-factor", f"must be a positive number, got {time_factor!r}")
@@ -173,25 +201,29 @@ def run_sil(source: str | Path, overrides: Sequence[str], time_factor: float, ru
     stderr = run_dir / "live_stderr.log"
     log = SentenceLog(run_dir / "sil_nmea.log")
     with stderr.open("wb") as err, (run_dir / "live_stdout.json").open("wb") as out:
+        # a Ctrl-C at the terminal reaches the child too (one process group): it
+        # stops and writes its steps, and this process keeps the record so far
         child = subprocess.Popen(cmd, stdout=out, stderr=err, stdin=subprocess.DEVNULL,
                                  env={**os.environ, "PYTHONUNBUFFERED": "1"})
     try:
-        _wait_ready(child, stderr)
+        _wait_ready(child, stderr, stop)
         link.connect()
-        log_fine, exchange = _simulate(scenario, world, link, log, time_factor)
+        log_fine, exchange = _simulate(scenario, world, link, log, time_factor, stop)
     finally:
         code = _stop(child)
         link.close()
         log.close()
     if code not in (0, 130):
         raise VesselMPCError(f"vesselmpc live ended with {code} (see {stderr})")
+    if not log_fine["t"]:
+        raise KeyboardInterrupt  # stopped before the first plant step
     rows = [json.loads(line) for line in (live_dir / "steps.jsonl").read_text().splitlines()]
     planner = json.loads((live_dir / "planner.json").read_text())
     summary = json.loads((live_dir / "summary.json").read_text())
     record = sil_record(scenario, world, rows, log_fine, planner,
                         backend or scenario.controller.backend,
                         None if exchange is None else _intent_record(exchange, summary))
-    return record, summary
+    return SilRun(record=record, live=summary, interrupted=stop.is_set())
 
 
 def _intent_record(exchange: IntentExchange, live: dict[str, Any]) -> dict[str, Any]:
@@ -207,9 +239,11 @@ def _intent_record(exchange: IntentExchange, live: dict[str, Any]) -> dict[str, 
 
 
 def _simulate(scenario: Scenario, world: Plant, link: _Link, log: SentenceLog,
-              time_factor: float) -> tuple[dict[str, list[Any]], IntentExchange | None]:
-    """The paced loop; the fine grid (``t``, ``x``, ``tau``, ``w`` segments) and the
-    intent exchange (None without ``[intent]``)."""
+              time_factor: float, stop: threading.Event
+              ) -> tuple[dict[str, list[Any]], IntentExchange | None]:
+    """The paced loop, until the scenario's end or ``stop``; the fine grid (``t``,
+    ``x``, ``tau``, ``w`` segments) and the intent exchange (None without
+    ``[intent]``)."""
     frame = scenario.frame()
     # the scenario's AIS link (as `vesselmpc run` builds it), else an unimpaired one
     ais = build.build_link(scenario, world.targets) or AisLink(
@@ -249,14 +283,17 @@ def _simulate(scenario: Scenario, world: Plant, link: _Link, log: SentenceLog,
 
     sentences(0.0)
     end = time.monotonic() + READY_TIMEOUT
-    while last_step < 0 and time.monotonic() < end:
+    while last_step < 0 and time.monotonic() < end and not stop.is_set():
         time.sleep(0.002)
         commands(0.0)
+    if stop.is_set():
+        return fine, exchange
     if last_step < 0:
         raise VesselMPCError("vesselmpc live sent no command")
     start = time.monotonic()
     for i in range(n_fine):
         t = i * dt
+        last = i == n_fine - 1 or stop.is_set()
         if i > 0 and i % every == 0:
             sentences(t)
         commands(t)
@@ -266,10 +303,11 @@ def _simulate(scenario: Scenario, world: Plant, link: _Link, log: SentenceLog,
         segment = world.advance(tau, dt)
         if on_sample and exchange is not None:  # the targets' plans of time t go out
             broadcast_plans(exchange, t, None, world.targets)
-        last = i == n_fine - 1
         for key, kept in fine.items():
             values = getattr(segment, key)
             kept.append(values if last else values[:-1])
+        if last:
+            break
         pause = start + (t + dt) / time_factor - time.monotonic()
         if pause > 0.0:
             time.sleep(pause)
