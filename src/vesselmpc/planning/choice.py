@@ -164,10 +164,13 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
             # back on the route past the overtaken ship: no new alteration
             best, note = b.nominal_index, " (the route passes the overtaken ship wide enough)"
     if commit:
+        short = _short_passes(geo, current, [k for k in engaged if not trusted[k]], margins)
+        entered = [k for k in range(len(ids))
+                   if geo.min_distance[current, k]
+                   < float(geo.contact[current, k, geo.cpa_index[current, k]])]
         best, held, note = _committed(best, total, risk, pred, current, wrong_side,
                                       [ids[k] for k in changed], b, s,
-                                      _keeps_passes(geo, current, [
-                                          k for k in engaged if not trusted[k]], margins))
+                                      [ids[k] for k in short], [ids[k] for k in entered])
         if current == b.nominal_index and best != current and not near_land:
             best, note = _stand_by(best, geo, pred, engaged, situations, margins, b, s)
         p, route_n = b.parallel_index, b.nominal_index
@@ -290,23 +293,35 @@ margin (:func:`~vesselmpc.planning.labels.pass_margin`), or its path is predicte
 enter the domain of any ship."""
 
 
-def _keeps_passes(geo: costs.Geometry, current: int, engaged: list[int],
-                  margins: FloatArray, shortfall: float = HOLD_SHORTFALL) -> bool:
-    """The behaviour ``current`` passes every engaged ship within ``shortfall`` (a
-    share of the margin) of its passing distance."""
+def _short_passes(geo: costs.Geometry, current: int, engaged: list[int],
+                  margins: FloatArray, shortfall: float = HOLD_SHORTFALL) -> list[int]:
+    """The engaged ships that behaviour ``current`` passes closer than their passing
+    distance less ``shortfall`` (a share of the margin)."""
+    short = []
     for k in engaged:
         contact = float(geo.contact[current, k, geo.cpa_index[current, k]])
         wanted = contact + (1.0 - shortfall) * float(margins[k])
         if float(geo.min_distance[current, k]) < wanted:
-            return False
-    return True
+            short.append(k)
+    return short
+
+
+def _keeps_passes(geo: costs.Geometry, current: int, engaged: list[int],
+                  margins: FloatArray, shortfall: float = HOLD_SHORTFALL) -> bool:
+    """The behaviour ``current`` passes every engaged ship within ``shortfall`` (a
+    share of the margin) of its passing distance."""
+    return not _short_passes(geo, current, engaged, margins, shortfall)
 
 
 def _committed(best: int, total: FloatArray, risk: FloatArray, pred: Prediction,
                current: int, wrong_side: bool, changed: list[str], b: Behaviours,
-               s: PlannerSettings, passes: bool) -> tuple[int, bool, str]:
+               s: PlannerSettings, short: list[str], entered: list[str]
+               ) -> tuple[int, bool, str]:
     """The choice under ``manoeuvre = "committed"`` (see :func:`choose`): the
-    behaviour, whether it is the one held, and a note for the reason."""
+    behaviour, whether it is the one held, and a note for the reason (naming the
+    ships that make a new decision necessary: ``changed`` changed course or speed,
+    the held manoeuvre passes ``short`` inside their passing distance and enters the
+    domains of ``entered``)."""
     n = b.nominal_index
     if current == n:
         return best, False, ""
@@ -317,7 +332,7 @@ def _committed(best: int, total: FloatArray, risk: FloatArray, pred: Prediction,
         return n, False, " (past and clear: return to the route)"
     # the ships it was made for keep their passing distance (within HOLD_SHORTFALL)
     # and no other ship's domain is predicted to be entered
-    keeps = (np.isfinite(total[current]) and not wrong_side and passes
+    keeps = (np.isfinite(total[current]) and not wrong_side and not short
              and risk[current] < s.weights.collision)
     if keeps and not changed:
         return current, True, ""
@@ -331,8 +346,16 @@ def _committed(best: int, total: FloatArray, risk: FloatArray, pred: Prediction,
     narrowed = np.where(easing, np.inf, total)
     if np.isfinite(narrowed).any():
         best = int(np.argmin(narrowed))
-    why = "a give-way ship on the other side" if wrong_side else \
-        "the held alteration no longer keeps the passing distance"
+    if wrong_side:
+        why = "a give-way ship on the other side"
+    elif short:
+        why = f"the held alteration no longer passes {', '.join(short)} wide enough"
+    elif entered:
+        why = f"the held alteration is predicted to enter the domain of {', '.join(entered)}"
+    elif not np.isfinite(total[current]):
+        why = "the held alteration is no longer admissible"
+    else:
+        why = "the held alteration no longer keeps the passing distance"
     return best, False, f" (decided again: {why})"
 
 
