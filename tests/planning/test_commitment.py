@@ -67,7 +67,8 @@ def test_a_give_way_alteration_is_held_until_the_ship_is_past_and_clear() -> Non
     _t, x, rows, decisions = _follow(p, _crossing(270.0, U, 600.0), 1200.0)
     assert len(_alterations(decisions)) == 1
     offset, factor = _alterations(decisions)[0]
-    assert offset >= math.radians(30.0) - 1e-9 and factor == 1.0
+    # readily apparent; at half speed, which is enough here (no bigger than needed)
+    assert offset >= math.radians(30.0) - 1e-9 and factor == 0.5
     dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
     i_cpa = int(np.argmin(dist))
     first = next(i for i, d in enumerate(decisions) if d.manoeuvring)
@@ -235,3 +236,36 @@ def test_an_overtaking_ship_steadies_on_a_parallel_track_past_the_slower_one() -
     assert np.abs(x[:, 1]).max() < 1.5 * (100.0 + s.give_way_pass_margin)
     i_cpa = int(np.argmin(dist))
     assert not decisions[-1].manoeuvring and x[i_cpa, 0] < x[-1, 0]
+
+
+def test_the_first_alteration_is_made_at_half_speed_when_that_is_enough() -> None:
+    # a head-on ship engaged at 5 km: 30 deg to starboard at full speed, held until
+    # she is past, leads about 1.45 km off the route; with half speed the same
+    # readily apparent turn keeps the passing distance and leads about 1 km off
+    s = PlannerSettings()
+    head_on = _crossing(180.0, U, 900.0)
+    _t, x, rows, decisions = _follow(_planner(), head_on, 1500.0)
+    first = next(d for d in decisions if d.manoeuvring)
+    assert first.course_offset >= math.radians(30.0) - 1e-9 and first.speed_factor == 0.5
+    assert "no bigger than needed" in first.reason
+    dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
+    assert dist.min() >= 100.0 + s.give_way_pass_margin
+    slow_off = float(np.abs(x[:, 1]).max())
+    # without a speed reduction to choose, the same planner leads further off
+    _t, x_full, rows_full, full = _follow(_planner(speed_factors=(1.0,)), head_on, 1500.0)
+    assert next(d for d in full if d.manoeuvring).speed_factor == 1.0
+    full_off = float(np.abs(x_full[:, 1]).max())
+    assert slow_off <= 0.8 * full_off
+    # the speed comes back with the return, once she is past and clear
+    assert not decisions[-1].manoeuvring and decisions[-1].speed_factor == 1.0
+    assert len(_alterations(decisions)) <= 2  # the alteration (and the route's course
+    # once she is abaft the beam)
+
+
+def test_an_overtaken_ship_alone_is_passed_at_full_speed() -> None:
+    # slowing while overtaking only makes the overtaking last longer (rule 13(d))
+    def slow(t: float) -> np.ndarray:
+        return np.array([[1350.0 + 3.5 * t, 0.0, 3.5, 0.0, 0.0]])
+    _t, _x, _rows, decisions = _follow(_planner(), slow, 800.0)
+    assert all(d.speed_factor == 1.0 for d in decisions)
+    assert any(d.manoeuvring for d in decisions)
