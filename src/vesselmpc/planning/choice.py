@@ -75,8 +75,7 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
     # held past a ship 1.5 m/s slower led 1.7 km off the route, Imazu case 3)
     overtaking = bool(engaged) and all(situations[k] is Situation.OVERTAKING
                                        for k in engaged)
-    abaft = _head_on_abaft(engaged, situations, bearing,
-                           pred.t[geo.cpa_index[current]]) if commit else []
+    abaft = _head_on_abaft(engaged, situations, bearing) if commit else []
     # once taken for head-on ships abaft the beam, the parallel track is theirs until
     # they are past and clear (seen from the route's course they are forward of the
     # beam again)
@@ -231,26 +230,16 @@ least this, rad, 15 deg abaft the beam (past: own ship may come back to the rout
 course). With 95 deg, ships passing 1.2-2.2 km off were given up 60-90 s before
 their CPA (the holding measure's limit is 60 s); with 30 deg held the ship is on the
 route's beam at a bearing of 120 deg."""
-ABEAM_NEAR = math.radians(80.0)
-ABEAM_TCPA = 55.0
-"""... or once she is nearly abeam (at least ``ABEAM_NEAR`` from own course, rad) with
-her predicted CPA on the held course at most ``ABEAM_TCPA`` s away: the turn back to
-the route's course then ends after the CPA's last minute, and a slower ship (half
-speed, :func:`_slower`), whose bearing draws aft more slowly, does not hold the
-alteration past the CPA (40 s, 50 m further off the route, Imazu case 1)."""
 
 
 def _head_on_abaft(engaged: list[int], situations: list[Situation],
-                   bearing: FloatArray, tcpa: FloatArray) -> list[int]:
+                   bearing: FloatArray) -> list[int]:
     """The engaged head-on ships, when each is abaft own beam on own present course
-    (``bearing``: every target's relative bearing, rad; ``tcpa``: its predicted
-    time to the CPA on the held behaviour, s; :data:`ABAFT_BEAM`,
-    :data:`ABEAM_TCPA`) and every engaged ship is head-on; else []."""
+    (``bearing``: every target's relative bearing, rad; :data:`ABAFT_BEAM`) and every
+    engaged ship is head-on; else []."""
     if not engaged or any(situations[k] is not Situation.HEAD_ON for k in engaged):
         return []
-    if any(abs(float(bearing[k])) < ABAFT_BEAM
-           and not (abs(float(bearing[k])) >= ABEAM_NEAR and float(tcpa[k]) <= ABEAM_TCPA)
-           for k in engaged):
+    if any(abs(float(bearing[k])) < ABAFT_BEAM for k in engaged):
         return []
     return list(engaged)
 
