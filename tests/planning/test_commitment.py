@@ -250,6 +250,13 @@ def test_the_first_alteration_is_made_at_half_speed_when_that_is_enough() -> Non
     assert "no bigger than needed" in first.reason
     dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
     assert dist.min() >= 100.0 + s.give_way_pass_margin
+    # held (at least 25 deg to starboard) until the CPA's last minute; at the CPA
+    # on the route's course or to starboard of it, never to port
+    i_cpa = int(np.argmin(dist))
+    start = next(i for i, d in enumerate(decisions) if d.manoeuvring) + 4
+    minute = i_cpa - int(60.0 / STEP)
+    assert minute > start and np.all(x[start:minute + 1, 2] >= math.radians(25.0))
+    assert x[i_cpa, 2] >= -1e-6
     slow_off = float(np.abs(x[:, 1]).max())
     # without a speed reduction to choose, the same planner leads further off
     _t, x_full, rows_full, full = _follow(_planner(speed_factors=(1.0,)), head_on, 1500.0)
