@@ -276,3 +276,27 @@ def test_an_overtaken_ship_alone_is_passed_at_full_speed() -> None:
     _t, _x, _rows, decisions = _follow(_planner(), slow, 800.0)
     assert all(d.speed_factor == 1.0 for d in decisions)
     assert any(d.manoeuvring for d in decisions)
+
+
+def test_the_return_waits_on_the_routes_course_for_a_ship_meeting_on_the_port_side() -> None:
+    # own ship 800 m to starboard of her route after an encounter; a ship on the
+    # reciprocal course, never engaged, will pass 2 km to port. The return (a turn
+    # to port towards her) waits on the route's course until she is past, then
+    # regains the route
+    def meeting(t: float) -> np.ndarray:
+        return np.array([[4500.0 - U * t, -1200.0, -U, 0.0, math.pi]])
+    x0 = np.array([0.0, 800.0, 0.0, U, 0.0, 0.0])
+    _t, x, rows, decisions = follow(_planner(), meeting, 1500.0, STEP, x0)
+    rows = rows[:, 0]
+    assert not any(d.engaged for d in decisions)
+    dist = np.hypot(rows[:, 0] - x[:, 0], rows[:, 1] - x[:, 1])
+    i_cpa = int(np.argmin(dist))
+    # on the route's course (within the yaw of the turn's end) until her CPA, never
+    # towards her; the CPA is not moved into the return
+    assert np.all(x[:i_cpa + 1, 2] >= math.radians(-3.0))
+    assert dist[i_cpa] >= 1900.0
+    assert abs(x[-1, 1]) < 50.0  # back on the route once she is past
+    # without her the return starts at once
+    _t, x_alone, _rows, _d = follow(_planner(), lambda t: meeting(t) + np.array(
+        [[0.0, -50000.0, 0.0, 0.0, 0.0]]), 200.0, STEP, x0)
+    assert np.min(x_alone[:, 2]) < math.radians(-20.0)
