@@ -309,9 +309,9 @@ def _stand_by(best: int, geo: costs.Geometry, pred: Prediction, engaged: list[in
     return best, ""
 
 
-SLOWEST_KEPT = 0.5
-"""The smallest speed factor :func:`_slower` takes (half speed: a stop stays the last
-resort of rule 8(e))."""
+SLOWEST_KEPT = 0.4
+"""The smallest speed factor :func:`_slower` takes (a stop stays the last resort of
+rule 8(e)); 0.4 is a reduction of 60 %, beyond the scoring's apparent one (50 %)."""
 SLOWER_SHARE = 0.85
 """... and only when it leads at most this share as far off the route."""
 
@@ -325,13 +325,13 @@ def _slower(best: int, geo: costs.Geometry, pred: Prediction, route: Route,
     alone.
 
     The readily apparent starboard alteration chosen at full speed is made instead as
-    the starboard alteration at the fastest reduced speed (at least
-    :data:`SLOWEST_KEPT`) that is admissible (readily apparent too), keeps every
-    engaged ship's passing distance, breaks no rule the full-speed one does not and
-    leads at most :data:`SLOWER_SHARE` as far off the route over the horizon (of
-    several, the one leading least far): held until past and clear, 30 deg at full
-    speed for a head-on ship engaged at 5 km leads 1.45 km off the route, with half
-    speed 1.0 km, the pass still about twice the distance kept.
+    the starboard alteration at a reduced speed (at least :data:`SLOWEST_KEPT`) that
+    is admissible (readily apparent too), keeps every engaged ship's passing
+    distance, breaks no rule the full-speed one does not and leads at most
+    :data:`SLOWER_SHARE` as far off the route over the horizon; of several, the one
+    leading least far (the faster of two equal): held until past and clear, 30 deg
+    at full speed for a head-on ship engaged at 5 km leads 1.45 km off the route, at
+    0.4 of the speed about 0.7 km, the pass still about 1.4 times the distance kept.
     """
     give_way = [k for k in engaged if situations[k].give_way]
     if (b.factors[best] < 1.0 or b.offsets[best] <= 0.0
@@ -347,8 +347,7 @@ def _slower(best: int, geo: costs.Geometry, pred: Prediction, route: Route,
               and _keeps_passes(geo, j, engaged, margins, shortfall=0.0)]
     if not slower:
         return best, ""
-    fastest = max(b.factors[j] for j in slower)
-    j = min((i for i in slower if b.factors[i] == fastest), key=lambda i: (off[i], total[i]))
+    j = min(slower, key=lambda i: (off[i], -b.factors[i], total[i]))
     return j, (f" (no bigger than needed: with speed x{b.factors[j]:.2f} it leads "
                f"{off[j]:.0f} m off the route, at full speed {off[best]:.0f} m)")
 

@@ -87,8 +87,10 @@ class PlannerSettings(Section, path="collision.planner"):
         horizon: prediction horizon of every behaviour, s (10-20 minutes).
         time_step: prediction step, s.
         course_offsets: course offsets of the behaviour set, rad (+ starboard).
-        speed_factors: speed factors of the behaviour set (1 = route speed; speed
-            reduction is the last resort of rule 8(e), and costs accordingly).
+        speed_factors: speed factors of the behaviour set (1 = route speed; a stop
+            is the last resort of rule 8(e), and costs accordingly; the first
+            alteration for the ships own ship gives way to takes a reduced speed of
+            at least 0.4 when that leads less far off the route, ``choice._slower``).
         action_tcpa: a target is engaged (a manoeuvre decided for it) once the
             predicted pass on the route comes inside the preferred passing distance
             within this time, s (580: two prediction steps inside the scoring's risk
@@ -178,7 +180,7 @@ class PlannerSettings(Section, path="collision.planner"):
     horizon: Positive = 900.0
     time_step: Positive = 10.0
     course_offsets: tuple[float, ...] = field(default_factory=_default_offsets)
-    speed_factors: tuple[float, ...] = (1.0, 0.5, 0.0)
+    speed_factors: tuple[float, ...] = (1.0, 0.5, 0.4, 0.0)
     action_tcpa: Positive = 580.0
     action_range: Positive = 5000.0
     group_tcpa: Positive = 720.0

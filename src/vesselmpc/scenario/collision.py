@@ -99,7 +99,7 @@ class PlannerConfig(Strict):
                                   Field(min_length=1, max_length=61)] = [
         float(d) for d in range(-90, 91, 15)]
     speed_factors: Annotated[list[Annotated[float, Field(ge=0.0, le=1.0)]],
-                             Field(min_length=1, max_length=5)] = [1.0, 0.5, 0.0]
+                             Field(min_length=1, max_length=5)] = [1.0, 0.5, 0.4, 0.0]
     action_tcpa: Positive = 580.0
     action_range: Positive = 5000.0
     group_tcpa: Positive = 720.0
