@@ -259,7 +259,7 @@ def test_the_first_alteration_is_made_at_half_speed_when_that_is_enough() -> Non
     assert x[i_cpa, 2] >= -1e-6
     slow_off = float(np.abs(x[:, 1]).max())
     # without a speed reduction to choose, the same planner leads further off
-    _t, x_full, rows_full, full = _follow(_planner(speed_factors=(1.0,)), head_on, 1500.0)
+    _t, x_full, _rows_full, full = _follow(_planner(speed_factors=(1.0,)), head_on, 1500.0)
     assert next(d for d in full if d.manoeuvring).speed_factor == 1.0
     full_off = float(np.abs(x_full[:, 1]).max())
     assert slow_off <= 0.8 * full_off

@@ -70,7 +70,10 @@ def test_give_way_crossing_waits_for_the_action_window_then_alters_starboard() -
     d = planner(1).plan(0.0, OWN, np.array([row(270.0, U, 500.0)]))
     assert d.situations["T1"] == "crossing_give_way"
     assert d.course_offset >= math.radians(30.0) - 1e-9  # readily apparent, to starboard
-    assert d.speed_factor == 1.0  # course before speed (rule 8(e) last resort)
+    # course and, when that leads less far off the route, speed with it (rule 8(e));
+    # a stop stays the last resort
+    assert d.speed_factor == 1.0 or (d.speed_factor >= 0.4
+                                     and "no bigger than needed" in d.reason)
     assert "T1" in d.engaged and "starboard" in d.reason
     # the planned track passes astern: when own ship crosses the target's track
     # the target is already past that point
@@ -499,7 +502,9 @@ def test_a_manoeuvre_is_taken_up_with_the_land_band_to_spare_and_held_inside_it(
     # the land test's hysteresis: a path that grazes the safety distance was clear one
     # step and blocked the next (chart_narrow_channel at 210 s)
     rows = np.array([row(180.0, U, 420.0)])
-    open_water = planner(1).plan(0.0, OWN, rows)
+    # the full-speed alteration (in open water the first one may reduce speed too,
+    # choice._slower; near land the chart decides)
+    open_water = planner(1, speed_factors=(1.0,)).plan(0.0, OWN, rows)  # type: ignore[arg-type]
     assert open_water.manoeuvring and open_water.course_offset > 0.0
     tr = open_water.trajectory
     wide = _shore_beside(tr.north, tr.east, 50.0 + 30.0)  # outside the 15 m band
