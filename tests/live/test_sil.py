@@ -73,5 +73,6 @@ def test_sil_interrupted_keeps_the_run_so_far(tmp_path: Path) -> None:
     record = SimulationRecord.load(out)
     assert len(record.t) == summary["steps"]
     assert not list(tmp_path.glob(".sil.*")), "staging left behind"
-    children = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True)
+    children = subprocess.run(["pgrep", "-f", str(out)], check=False, capture_output=True,
+                              text=True)
     assert children.stdout.strip() == "", "a child process was left running"
