@@ -154,6 +154,16 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
                            + 2.0 * s.pass_margin, axis=1)
             faster = b.factors > b.factors[current]
             total = np.where(faster & ~clear, np.inf, total)
+    if commit and current == b.nominal_index and not near_land and _short_passes(
+            geo, b.nominal_index, [k for k in engaged if situations[k].give_way], margins,
+            shortfall=0.0) and np.any(np.isfinite(total) & ~b.nominal
+                                      & (risk < s.weights.collision)):
+        # one passing distance: a ship own ship gives way to that the route passes
+        # inside it is acted on, however long the alteration for her lasts (an
+        # overtaken ship met again after own ship had dropped back was passed at 313
+        # m on the route: the detour of overtaking a ship 2 m/s slower cost more than
+        # the shortfall, random_200 run 45)
+        total[b.nominal_index] = np.inf
     best = int(np.argmin(total))
     note = ""
     if commit and current == b.nominal_index and best != current:
