@@ -289,6 +289,19 @@ def test_a_vessel_overtaken_before_keeps_the_overtaking_label_when_it_is_a_risk_
     assert q.plan(600.0, OWN, rows).situations["T1"] == "crossing_stand_on"
 
 
+def test_a_vessel_overtaken_afresh_gets_a_readily_apparent_alteration() -> None:
+    # own ship had dropped back behind a ship she was overtaking (slowed for a third
+    # ship) and closes on her again from astern, the route passing her at 300 m: a
+    # new overtaking, acted on with a readily apparent alteration (not rule 13(d)'s
+    # repeat, which keeps the alteration already made; random_200 run 45)
+    rows = np.array([[1100.0, -300.0, 3.0, 0.0, 0.0]])
+    p = planner(1)
+    p._labels[0].history = [(0.0, "safe"), (15.0, "overtaking"), (665.0, "safe")]
+    d = p.plan(1590.0, OWN, rows)
+    assert d.situations["T1"] == "overtaking" and d.manoeuvring
+    assert d.course_offset >= math.radians(30.0) - 1e-9
+
+
 def test_a_target_engaged_while_turning_back_to_the_route_is_classified_against_it() -> None:
     """Own ship on its route but still heading 60 deg to starboard of it (the turn back
     after a manoeuvre): a target from the starboard bow of the route's course (a

@@ -27,6 +27,12 @@ WIDE_RELEASE_AFTER_S = 60.0
 the route resumed) only once it has been held this long, s."""
 
 
+_AHEAD_AGAIN = 0.25 * math.pi
+"""rad: a ship labelled overtaken before is overtaken afresh when she is within this
+of own bow again (ahead: own ship dropped back behind her), not when she bears
+further aft (own ship returning to the route ahead of her, rule 13(d))."""
+
+
 @dataclass
 class Label:
     """One target's label: its situation and what the rules bind with it."""
@@ -204,7 +210,10 @@ def update_labels(labels: list[Label], t: float, own_state: FloatArray, start: O
                 # the overtaking vessel a crossing vessel until she is finally past
                 # and clear; a risk again (own ship returning to the route across
                 # the bow of the vessel she has just overtaken) means she is not
-                lab.repeat = previous in (Situation.OVERTAKING, Situation.OVERTAKEN)
+                # (not when she is ahead again: own ship dropped back behind her, for
+                # a third ship, and now overtakes her afresh, random_200 run 45)
+                lab.repeat = previous is Situation.OVERTAKEN or (
+                    previous is Situation.OVERTAKING and abs(bearing) >= _AHEAD_AGAIN)
                 lab.situation = previous if lab.repeat and previous is not None \
                     else situation
                 lab.stand_on_free = False
