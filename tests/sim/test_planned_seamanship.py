@@ -37,12 +37,19 @@ def _deviation_deg(rec: SimulationRecord) -> np.ndarray:
     return np.degrees((rec.fine_x[:, 2] - ref_course + np.pi) % (2 * np.pi) - np.pi)
 
 
-def _random_200_run(index: int) -> tuple[SimulationRecord, dict[str, Any]]:
-    """Run ``index`` of the shipped ``random_200`` in closed loop, its record and
-    summary; safe (no domain violation, no collision)."""
+def _random_200_run(index: int, speed_factors: list[float] | None = None
+                    ) -> tuple[SimulationRecord, dict[str, Any]]:
+    """Run ``index`` of the shipped ``random_200`` in closed loop (with the planner's
+    ``speed_factors`` when given), its record and summary; safe (no domain
+    violation, no collision)."""
     run = load_campaign_spec("random_200").generate(index, 1)[0]
     assert run.scenario.scenario.name == f"random_200-{index:05d}"
-    rec = run_scenario(run.scenario)
+    scenario = run.scenario
+    if speed_factors is not None:
+        planner = scenario.collision.planner.model_copy(update={"speed_factors": speed_factors})
+        scenario = scenario.model_copy(update={
+            "collision": scenario.collision.model_copy(update={"planner": planner})})
+    rec = run_scenario(scenario)
     s = run_summary(rec)
     assert s["domain_violations"] == 0 and s["collision"] is False
     return rec, s
@@ -195,15 +202,16 @@ def test_a_stand_on_label_is_released_when_the_way_back_without_its_own_floor_is
 
     Since the committed manoeuvre holds the alteration for the give-way crossing ship
     with the stand-on one engaged (issue 27, second round) the stand-on label is
-    released at once, but the return then waits on a parallel track for the slower
-    ship being overtaken, 1.2 km off the route: the run ends before she is past
-    (docs/planning.md, "What it does not reach")."""
+    released at once; since its third round the alteration is made at 0.4 of the
+    speed, own ship drops back behind the slower ship instead of overtaking her 1.2
+    km off the route, and is back on the route at the end."""
     _rec, s = _imazu_run(17, "circle")
     assert s["port_turns_17c"] == 0
     stand_on = next(t for t in s["targets"] if t["label"] == "crossing_stand_on")
     labels = [lab for _, lab in stand_on["labels"]]
     assert labels[:3] == ["safe", "crossing_stand_on", "safe"]  # released, not held
-    assert s["max_route_deviation_m"] < 1300.0
+    assert s["max_route_deviation_m"] < 1000.0
+    assert s["on_route_at_end"]
 
 
 def test_a_stand_on_ship_lets_a_ship_keeping_abreast_draw_ahead_and_returns() -> None:
@@ -225,8 +233,12 @@ def test_the_floor_lifts_for_a_ship_drawing_away_astern() -> None:
     after own ship's 17(a)(ii) alteration. Once she is in own stern sector with the
     range opening, on own course and on the way back, the rule-17(c) floor lifts at
     the preferred passing distance: the turn back to port starts with her still
-    nearer than 500 m (before, at 500 m, 75 s later)."""
-    rec, s = _random_200_run(20)
+    nearer than 500 m (before, at 500 m, 75 s later).
+
+    With the default speed factors (0.4 among them, issue 27's third round) own
+    ship's 17(a)(ii) alteration slows to 0.4 and the ship from port passes ahead at
+    313 m instead: the floor's lifting is tested with the earlier factors."""
+    rec, s = _random_200_run(20, speed_factors=[1.0, 0.5, 0.0])
     assert s["port_turns_17c"] == 0
     ft, own, tgt = rec.fine_t, rec.fine_x, rec.targets_fine[0]
     rel = tgt[:, 0:2] - own[:, 0:2]

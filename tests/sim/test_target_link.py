@@ -80,11 +80,12 @@ AS_SHIPPED = ["headon_circle", "crossing_circle", "overtaking_circle", "headon_e
               "overtaking_ellipse"]
 
 # Each comparison runs past the last closest approach (the shipped CPAs: head-on 800 s,
-# crossing 1011 s, overtaking 339 s, multi_target's last 1573 s) and stops there, not
-# at the shipped end (1800 s, 2300 s): direct and via AIS, the same span.
+# crossing 1011 s, overtaking 339 s, multi_target's last 1958 s, own ship slowed for
+# the encounter) and stops there, not at the shipped end (1800 s; multi_target's 2300
+# s is its end): direct and via AIS, the same span.
 DURATION_S = {"headon_circle": 1100.0, "crossing_circle": 1300.0, "overtaking_circle": 650.0,
               "headon_ellipse": 1100.0, "overtaking_ellipse": 650.0, "crossing_ellipse": 1300.0,
-              "multi_target": 2000.0, "chart_narrow_channel": 600.0}
+              "multi_target": 2300.0, "chart_narrow_channel": 600.0}
 PAST_CPA_S = 200.0  # the run goes on at least this long after every target's CPA
 
 
