@@ -300,3 +300,36 @@ def test_the_return_waits_on_the_routes_course_for_a_ship_meeting_on_the_port_si
     _t, x_alone, _rows, _d = follow(_planner(), lambda t: meeting(t) + np.array(
         [[0.0, -50000.0, 0.0, 0.0, 0.0]]), 200.0, STEP, x0)
     assert np.min(x_alone[:, 2]) < math.radians(-20.0)
+
+
+def test_a_decision_made_again_names_the_ships_that_make_it_necessary() -> None:
+    # the held 30 deg alteration no longer passes T3 wide enough: decided again, the
+    # reason names T3, and the new decision is no easing of the one held
+    from types import SimpleNamespace
+
+    from vesselmpc.planning.behaviours import Behaviours
+    from vesselmpc.planning.choice import _committed
+
+    s = PlannerSettings()
+    b = Behaviours.grid(s)
+    current = int(np.flatnonzero((np.isclose(b.offsets, math.radians(30.0)))
+                                 & (b.factors == 1.0))[0])
+    total = np.ones(b.offsets.size)
+    risk = np.zeros(b.offsets.size)
+    pred = SimpleNamespace(clear_step=np.full(b.offsets.size, 5))
+    best, held, note = _committed(b.nominal_index, total, risk, pred, current, False, [],
+                                  b, s, ["T3"], [])
+    assert not held and "T3" in note and "decided again" in note
+    easing = (abs(b.offsets[best]) < abs(b.offsets[current])
+              and b.offsets[best] * b.offsets[current] >= 0.0
+              and b.factors[best] >= b.factors[current])
+    assert best != b.nominal_index and not easing
+    entering = risk.copy()
+    entering[current] = s.weights.collision  # its path predicted into T5's domain
+    _best, _held, note = _committed(b.nominal_index, total, entering, pred, current, False,
+                                    [], b, s, [], ["T5"])
+    assert "domain of T5" in note
+    # kept while every ship keeps her passing distance
+    best, held, note = _committed(b.nominal_index, total, risk, pred, current, False, [],
+                                  b, s, [], [])
+    assert held and best == current and note == ""
