@@ -43,6 +43,11 @@ from vesselmpc.planning.labels import (
 from vesselmpc.planning.predicted_paths import OwnStart, Prediction, ReturnMemo, select
 from vesselmpc.planning.prediction import simulate
 from vesselmpc.planning.received_routes import ReceivedRoutes
+from vesselmpc.planning.return_intercept import (
+    STEADY_INTERCEPT,
+    MeetingWatch,
+    closing_on_steep_return,
+)
 from vesselmpc.planning.robust import RobustMargin
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
@@ -126,8 +131,7 @@ class ScenarioPlanner:
             self.settings, max_intercept=self.settings.clear_intercept)
         self._steady_settings = dataclasses.replace(self.settings,
                                                     max_intercept=STEADY_INTERCEPT)
-        self._steadying = False  # the return waits on the route's course (a ship meeting)
-        self._met_past: set[int] = set()  # ... no longer for these (their CPA is past)
+        self._meeting = MeetingWatch()
         self._motion = TargetMotion(len(self.targets), self.settings.target_motion)
         self._current: int = self.behaviours.nominal_index
         self._since = -math.inf
@@ -181,11 +185,13 @@ class ScenarioPlanner:
         steeper turn back would close again)."""
         configured = self.settings
         if self._engaged():
-            self._steadying = False
+            self._meeting.reset()
         elif self.hazards is None:
-            if self._meeting_on_return(own_state, target_rows):
+            if self._meeting.update(self.route, self.settings, self.route_speed,
+                                    own_state, target_rows):
                 self.settings = self._steady_settings
-            elif not self._closing_on_steep_return(own_state, target_rows):
+            elif not closing_on_steep_return(self.route, self.settings, self.route_speed,
+                                             own_state, target_rows):
                 self.settings = self._clear_settings
         try:
             return self._plan(t, own_state, target_rows, configured)
@@ -278,67 +284,6 @@ class ScenarioPlanner:
                             cpu_time=time.process_time() - start_cpu)
         self.decisions.append(decision)
         return decision
-
-    def _closing_on_steep_return(self, own_state: FloatArray,
-                                 target_rows: FloatArray) -> bool:
-        """A target within ``action_range`` whose range closes on the return at
-        ``clear_intercept`` (committed manoeuvre only)."""
-        s = self.settings
-        rows = np.asarray(target_rows, dtype=float).reshape(-1, 5)
-        if s.manoeuvre != "committed" or rows.shape[0] == 0:
-            return False
-        here = np.asarray(own_state, dtype=float).reshape(-1)[:2]
-        chi = float(self.route.los_course(here[None, :], s.lookahead, s.clear_intercept)[0])
-        v_own = self.route_speed * np.array([math.cos(chi), math.sin(chi)])
-        rel = rows[:, 0:2] - here[None, :]
-        closing = np.einsum("ij,ij->i", rel, rows[:, 2:4] - v_own[None, :]) < 0.0
-        near = np.hypot(rel[:, 0], rel[:, 1]) <= s.action_range
-        return bool(np.any(closing & near))
-
-    def _meeting_on_return(self, own_state: FloatArray, target_rows: FloatArray) -> bool:
-        """A ship meeting own ship on her port side (committed manoeuvre only): on a
-        course within :data:`MEETING_SECTOR` of the route's reciprocal, within
-        ``action_range``, her CPA on own present motion still to come, while own ship
-        is off the route to its starboard. The return, a turn to port towards her,
-        then waits on the route's course (rule 8(d) after rule 14: no turn towards
-        a head-on ship not yet past). It starts for such a ship forward of own beam
-        whose range closes on the return at ``max_intercept``, and lasts until every
-        such ship's CPA is past (not by bearing, which flips about the beam)."""
-        s = self.settings
-        rows = np.asarray(target_rows, dtype=float).reshape(-1, 5)
-        if s.manoeuvre != "committed" or rows.shape[0] == 0:
-            self._steadying = False
-            return False
-        x = np.asarray(own_state, dtype=float).reshape(-1)
-        here = x[:2]
-        if float(self.route.cross_track(here[None, :])[0]) <= RETURN_OFF_ROUTE:
-            self._steadying = False  # on the route, or to port of it: no turn to port
-            return False
-        path = float(self.route.path_course(here))
-        rel = rows[:, 0:2] - here[None, :]
-        heading = float(x[2])
-        bearing = (np.arctan2(rel[:, 1], rel[:, 0]) - heading + math.pi) % (2.0 * math.pi) \
-            - math.pi
-        course = np.arctan2(rows[:, 3], rows[:, 2])
-        meeting = np.abs((course - path) % (2.0 * math.pi) - math.pi) <= MEETING_SECTOR
-        near = np.hypot(rel[:, 0], rel[:, 1]) <= s.action_range
-        v_now = float(x[3]) * np.array([math.cos(heading), math.sin(heading)])
-        to_come = np.einsum("ij,ij->i", rel, rows[:, 2:4] - v_now[None, :]) < 0.0
-        chi = float(self.route.los_course(here[None, :], s.lookahead, s.max_intercept)[0])
-        v_back = self.route_speed * np.array([math.cos(chi), math.sin(chi)])
-        closing = np.einsum("ij,ij->i", rel, rows[:, 2:4] - v_back[None, :]) < 0.0
-        # past: the range opening on own motion and on the return too; from then on
-        # she is past for this rule while within range (the turn back can bring the
-        # range closing again for a while, and with it a new wait: the return taken
-        # by turns)
-        port = meeting & near & (bearing < 0.0)
-        self._met_past = {k for k in self._met_past if near[k]} | {
-            int(k) for k in np.flatnonzero(port & ~to_come & ~closing)}
-        watched = port & (to_come | closing) & ~np.isin(np.arange(rows.shape[0]),
-                                                       list(self._met_past))
-        starts = watched & closing & (bearing > -0.5 * math.pi)
-        self._steadying = bool(np.any(starts) or (self._steadying and np.any(watched)))
-        return self._steadying
 
     # -- steps --------------------------------------------------------------------------
     def _start(self, own_state: FloatArray) -> OwnStart:
@@ -498,17 +443,6 @@ class ScenarioPlanner:
                         floors=floors[idx], pass_astern=self._pass_astern(engaged)[idx],
                         cpa_past=self._cpa_past(engaged)[idx])
         return self._geometry(pred, scen, rows)
-
-
-STEADY_INTERCEPT = math.radians(1.0)
-"""rad: the return's intercept while a ship meets own ship on her port bow
-(:meth:`ScenarioPlanner._meeting_on_return`): the route's course, a parallel track."""
-MEETING_SECTOR = math.radians(45.0)
-"""rad: a ship whose course is within this of the route's reciprocal meets own ship
-(head-on, or nearly: the encounters of rule 14 and their neighbours)."""
-RETURN_OFF_ROUTE = 50.0
-"""m: own ship further than this to starboard of the route has a return to port to
-come (the back-on-route distance of the measures)."""
 
 
 def _check_domain(where: str, target: PlannerTarget, ellipse: bool) -> None:
