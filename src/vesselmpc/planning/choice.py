@@ -127,8 +127,15 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
             total = np.where(port, np.inf, total)
     # overtaking alone: the route may be taken back while it passes the overtaken
     # ship with the passing distance and breaks no rule (the return is predicted)
-    route_wide = overtaking and rules[b.nominal_index] == 0.0 and _keeps_passes(
-        geo, b.nominal_index, engaged, margins, shortfall=0.0)
+    route_clear = overtaking and rules[b.nominal_index] == 0.0
+    route_wide = route_clear and _keeps_passes(geo, b.nominal_index, engaged, margins,
+                                               shortfall=0.0)
+    # ... and once she is abeam (being passed) within the hold's own tolerance: with
+    # the route's pass hovering at the passing distance, the return and a new
+    # alteration took turns every 5-15 s (seamanship_dense run 3)
+    route_kept = route_wide or (route_clear and all(
+        abs(float(bearing[k])) >= OVERTAKEN_ABEAM for k in engaged)
+        and _keeps_passes(geo, b.nominal_index, engaged, margins))
     if current != b.nominal_index and pred.clear_step[current] > 0 \
             and risk[current] < s.weights.clearance:
         # hold the manoeuvre until the engaged targets are past and clear (the
@@ -170,19 +177,18 @@ def choose(t: float, geo: costs.Geometry, pred: Prediction, engaged: list[int],
         waiting = _stand_on_first(engaged, labels, ids)
         if waiting:
             best, note = b.nominal_index, waiting
-        elif (route_wide or (_passing_abeam(geo, b.nominal_index, engaged, margins, bearing)
-              and overtaking and rules[b.nominal_index] == 0.0)) \
-                and risk[b.nominal_index] < s.weights.clearance:
-            # back on the route past the overtaken ship: no new alteration (once she
-            # is abeam, not while the route's pass stays within the hold's shortfall:
-            # re-altering and returning as the pass crossed the passing distance
-            # flapped every 5-15 s, seamanship_dense run 3)
+        elif route_kept and risk[b.nominal_index] < s.weights.clearance:
+            # back on the route past the overtaken ship: no new alteration
             best, note = b.nominal_index, " (the route passes the overtaken ship wide enough)"
     if commit:
-        short = _short_passes(geo, current, [k for k in engaged if not trusted[k]], margins)
-        entered = [k for k in range(len(ids))
-                   if geo.min_distance[current, k]
-                   < float(geo.contact[current, k, geo.cpa_index[current, k]])]
+        short: list[int] = []
+        entered: list[int] = []
+        if current != b.nominal_index:  # the ships that make a new decision necessary
+            short = _short_passes(geo, current, [k for k in engaged if not trusted[k]],
+                                  margins)
+            # predicted inside a domain: short of the contact distance itself
+            entered = _short_passes(geo, current, list(range(len(ids))),
+                                    np.zeros(len(ids)), shortfall=0.0)
         best, held, note = _committed(best, total, risk, pred, current, wrong_side,
                                       [ids[k] for k in changed], b, s,
                                       [ids[k] for k in short], [ids[k] for k in entered])
@@ -256,17 +262,8 @@ def _head_on_abaft(engaged: list[int], situations: list[Situation],
 
 OVERTAKEN_ABEAM = math.radians(67.5)
 """An overtaken ship at least this far from own bow (rad; within 22.5 deg of the
-beam or abaft it) is being passed (:func:`_passing_abeam`)."""
-
-
-def _passing_abeam(geo: costs.Geometry, route: int, engaged: list[int],
-                   margins: FloatArray, bearing: FloatArray) -> bool:
-    """Own ship is passing the engaged ships (each at least :data:`OVERTAKEN_ABEAM`
-    from own bow) and the route ``route`` keeps their passing distance within
-    :data:`HOLD_SHORTFALL`, the hold's own tolerance."""
-    return bool(engaged) and all(abs(float(bearing[k])) >= OVERTAKEN_ABEAM
-                                 for k in engaged) \
-        and _keeps_passes(geo, route, engaged, margins)
+beam or abaft it) is being passed: the route may be kept within the hold's
+tolerance of her passing distance."""
 
 
 def _stand_on_first(engaged: list[int], labels: list[Label], ids: Sequence[str]) -> str:

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vesselmpc.conventions import BoolArray, FloatArray
+from vesselmpc.conventions import BoolArray, FloatArray, wrap_angle
 from vesselmpc.planning.route import Route
 from vesselmpc.planning.settings import PlannerSettings
 
@@ -107,10 +107,9 @@ class MeetingWatch:
         path = float(route.path_course(here))
         rel = rows[:, 0:2] - here[None, :]
         heading = float(x[2])
-        bearing = (np.arctan2(rel[:, 1], rel[:, 0]) - heading + math.pi) \
-            % (2.0 * math.pi) - math.pi
+        bearing = wrap_angle(np.arctan2(rel[:, 1], rel[:, 0]) - heading)
         course = np.arctan2(rows[:, 3], rows[:, 2])
-        meeting = np.abs((course - path) % (2.0 * math.pi) - math.pi) <= MEETING_SECTOR
+        meeting = np.abs(wrap_angle(course - path - math.pi)) <= MEETING_SECTOR
         near = np.hypot(rel[:, 0], rel[:, 1]) <= settings.action_range
         to_come = _closing(rel, rows,
                            float(x[3]) * np.array([math.cos(heading), math.sin(heading)]))
@@ -119,8 +118,9 @@ class MeetingWatch:
         port = meeting & near & (bearing < 0.0)
         self.past = {k for k in self.past if near[k]} | {
             int(k) for k in np.flatnonzero(port & ~to_come & ~closing)}
-        watched = port & (to_come | closing) & ~np.isin(np.arange(rows.shape[0]),
-                                                       list(self.past))
+        done = np.zeros(rows.shape[0], dtype=bool)
+        done[list(self.past)] = True
+        watched = port & (to_come | closing) & ~done
         starts = watched & closing & (bearing > -0.5 * math.pi)
         self.waiting = bool(np.any(starts) or (self.waiting and np.any(watched)))
         return self.waiting
